@@ -1,0 +1,645 @@
+"""Online estimation of a neighbour's driving style (its P-CBF ``alpha``) by ridge regression.
+
+The observer watches a target ``j`` interacting with a vehicle ``k``. While ``j``'s P-CBF row for
+``k`` is *active* (binding), ``j``'s acceleration satisfies it with equality,
+
+    hdot_jk + alpha_j . H(h_jk) = 0,     hdot_jk = 2 dx . (v_j + a_j e_j dt - v_k),  dx = x_j - x_k,
+
+computed as ``j`` computes it (``k`` keeps its velocity; ``a_j`` is ``j``'s observed change of speed over
+the step). So with ``y = -hdot_jk`` every active sample gives one exact linear equation
+``alpha_j . H(h) = y`` (see :func:`style_samples`).
+
+Scaling
+-------
+Raw powers of ``h`` [m^2] span tens of decades, so each pair fits in its own units: with the pair's
+reference ``h_ref`` (the ``h`` of its first informative sample) the features are
+``z_p = (h / h_ref)^(2p-1)`` (computed as a power of the ratio, never as a ratio of powers), the target
+``y / h_ref`` [1/s], and the normalised weights ``theta_p = alpha_p * h_ref^(2p-2)`` [1/s]. The ridge
+penalty ``ridge * ||theta||^2`` is defined in these units; estimates are returned in the paper's units.
+
+Information form
+----------------
+Each pair accumulates its information ``S = ridge I + sum z z^T`` and ``b = sum z y`` -- nothing that
+can wind up the way a covariance with forgetting does -- kept in square-root form: an upper-triangular
+``R`` with ``R^T R = S`` and ``r`` with ``R^T r = b``, updated by Givens rotations, one per basis term
+and sample. The estimate solves ``R theta = r``. Forming ``S`` itself would square the condition
+number (over a narrow range of ``h`` the columns of ``z`` are nearly collinear: ``cond(S)`` reaches
+1e10 in ten samples), and lose six digits of an exact regression; the square-root form loses three.
+
+Which samples are informative, from observations alone
+------------------------------------------------------
+A sample carries the equation above only if ``j``'s row for ``k`` was binding. The observer decides this
+without knowing ``j``'s controller, in three gates:
+
+1. *Possible*: finite, ``h > 0`` and ``y > 0`` (a binding row with ``h > 0`` has ``y = kappa(h) > 0``),
+   and ``y`` not lost in rounding (``y >= significance * scale``, see :func:`style_samples`).
+2. *Not saturated*: ``j``'s acceleration is not within ``saturation_tol`` of its acceleration limits
+   (the limits of its vehicle type, which are known; its style is not). At a limit the row may be
+   violated (braking) or slack (accelerating), so the equality does not hold.
+3. *On the lower envelope*: while ``j`` obeys its rows, ``alpha_j . H(h) >= y`` holds for every sample,
+   with equality exactly on the binding ones; free driving, or a row that is not ``j``'s binding one,
+   lies strictly below. Samples that pass gates 1-2 go into a short ring buffer. A pair is
+   *established* once its newest ``q + 1`` buffered samples fit one ``theta`` to a relative
+   residual ``envelope_tol`` (a binding row persists over consecutive steps; ``q + 1`` samples of
+   anything else fit ``q`` weights exactly only by accident); older buffered samples join the fit
+   when they keep it exact. After that, each new sample is tested against the estimate: on the
+   envelope -> accepted
+   into ``S, b``; below -> rejected as not binding; above -> the estimate is contradicted (style
+   change, or a non-binding sample slipped in), and the pair is re-established from its buffer.
+
+Every sample enters the regression with weight ``1 / y`` (relative residuals): ``y`` spans decades as
+``h`` does, and unweighted least squares would fit the far, large-``y`` samples and ignore the close
+ones that matter. With exact data the accepted samples satisfy the linear model exactly, so the
+regression is exact up to rounding and the (tiny) ridge, whatever the weights.
+
+Convergence: a pair is *converged* once its estimate changed by less than ``converge_tol`` (relative,
+in normalised units) over ``converge_updates`` consecutive accepted samples. A converged estimate is
+frozen, as in the paper's Algorithm 1 (observe until converged, then act): later samples only monitor
+it -- on the envelope they are counted as accepted, below it rejected, and one above it re-opens the
+pair (re-established from the buffer), so a style change is still picked up.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+BoolArray = NDArray[np.bool_]
+
+__all__ = ["EstimatorConfig", "StyleEstimator", "StyleSamples", "UpdateReport", "style_samples"]
+
+
+class StyleSamples(NamedTuple):
+    """Regression samples of target ``j`` against partner ``k``, as ``j`` computes them."""
+
+    h: FloatArray  # [m^2] barrier h_jk
+    y: FloatArray  # [m^2/s] -hdot_jk
+    scale: FloatArray  # [m^2/s] size of the terms y is the difference of (its rounding scale)
+
+
+def style_samples(
+    x_j: ArrayLike,
+    v_j: ArrayLike,
+    heading_j: ArrayLike,
+    a_j: ArrayLike,
+    x_k: ArrayLike,
+    v_k: ArrayLike,
+    r_safe: ArrayLike,
+    dt: float,
+) -> StyleSamples:
+    """Regression samples ``(h_jk, y_jk = -hdot_jk)`` as target ``j`` computes them.
+
+    ``x``, ``v``, ``heading`` have shape ``(s, 2)`` [m, m/s, unit]; ``a_j`` (s,) is ``j``'s realised
+    acceleration over the step [m/s^2]; ``dt`` the control step [s]. ``scale = 2 |dx| (|v_j'| +
+    |v_k|)`` bounds the terms whose difference is ``y``: where ``y`` is tiny next to it (steady
+    following at the boundary), ``y`` is mostly rounding and the estimator does not use it.
+    """
+    dx = np.asarray(x_j, dtype=np.float64) - np.asarray(x_k, dtype=np.float64)
+    e_j = np.asarray(heading_j, dtype=np.float64)
+    v_next = np.asarray(v_j, dtype=np.float64) + np.asarray(a_j, dtype=np.float64)[..., None] * dt * e_j
+    v_k = np.asarray(v_k, dtype=np.float64)
+    h = np.einsum("...k,...k->...", dx, dx) - np.asarray(r_safe, dtype=np.float64) ** 2
+    y = -2.0 * np.einsum("...k,...k->...", dx, v_next - v_k)
+    dist = np.sqrt(np.einsum("...k,...k->...", dx, dx))
+    scale = 2.0 * dist * (np.linalg.norm(v_next, axis=-1) + np.linalg.norm(v_k, axis=-1))
+    return StyleSamples(h, y, scale)
+
+
+@dataclass(frozen=True)
+class EstimatorConfig:
+    """Settings of :class:`StyleEstimator` (units in brackets).
+
+    q : number of basis terms fitted (``H = [h, ..., h^(2q-1)]``).
+    ridge : ridge penalty in normalised units (added to the diagonal of ``S``).
+    envelope_tol : relative residual under which a sample counts as on the envelope (binding).
+    saturation_tol : [m/s^2] distance from an acceleration limit under which ``j`` is saturated.
+    significance : smallest ``y / scale`` used; below it ``y`` has lost too many digits to rounding.
+    window : ring-buffer length used to establish (and re-establish) a pair.
+    max_wait : most new samples a pair without an estimate waits between two attempts to establish
+        (the wait starts at ``q + 1`` and doubles after each failed attempt).
+    max_partners : largest number of partners per target and step that establishing a pair
+        untangles (its seeds take every 1st, 2nd, ... newest sample).
+    converge_tol, converge_updates : the convergence criterion (see the module docstring).
+    """
+
+    q: int = 3
+    ridge: float = 1e-18
+    envelope_tol: float = 1e-9
+    saturation_tol: float = 1e-3
+    significance: float = 1e-6
+    window: int = 24
+    max_wait: int = 6
+    max_partners: int = 3
+    converge_tol: float = 1e-6
+    converge_updates: int = 3
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.q, int) and 1 <= self.q <= 6):
+            raise ValueError(f"q must be an integer in [1, 6], got {self.q!r}")
+        if not self.ridge > 0:
+            raise ValueError(f"ridge must be > 0 (it keeps the information invertible), got {self.ridge!r}")
+        if not 0 < self.envelope_tol < 1:
+            raise ValueError(f"envelope_tol must be in (0, 1), got {self.envelope_tol!r}")
+        if not self.saturation_tol >= 0:
+            raise ValueError(f"saturation_tol must be >= 0, got {self.saturation_tol!r}")
+        if not (isinstance(self.window, int) and self.window >= self.q + 1):
+            raise ValueError(f"window must be an integer >= q + 1 = {self.q + 1}, got {self.window!r}")
+        if not (isinstance(self.max_wait, int) and self.max_wait >= 1):
+            raise ValueError(f"max_wait must be an integer >= 1, got {self.max_wait!r}")
+        if not (isinstance(self.max_partners, int) and self.max_partners >= 1):
+            raise ValueError(f"max_partners must be an integer >= 1, got {self.max_partners!r}")
+        if not self.converge_tol > 0:
+            raise ValueError(f"converge_tol must be > 0, got {self.converge_tol!r}")
+        if not (isinstance(self.converge_updates, int) and self.converge_updates >= 1):
+            raise ValueError(f"converge_updates must be an integer >= 1, got {self.converge_updates!r}")
+
+
+@dataclass(frozen=True)
+class UpdateReport:
+    """What one :meth:`StyleEstimator.update` did with each sample and pair."""
+
+    accepted: BoolArray  # (s,) sample entered S, b (directly or by (re-)establishment)
+    gated: BoolArray  # (s,) sample passed gates 1-2 (possible, not saturated)
+    updated_slots: IntArray  # pairs whose estimate changed in this update
+
+
+def _powers(ratio: FloatArray, q: int) -> FloatArray:
+    """``[r, r^3, ..., r^(2q-1)]`` along a new last axis."""
+    r2 = ratio * ratio
+    out = np.empty((*ratio.shape, q))
+    out[..., 0] = ratio
+    for p in range(1, q):
+        out[..., p] = out[..., p - 1] * r2
+    return out
+
+
+def _group_ranks(slots: IntArray) -> tuple[IntArray, IntArray, BoolArray]:
+    """Stable sort order of ``slots``, each entry's rank within its slot, and group starts.
+
+    ``rank[i]`` is how many earlier entries (in call order) share ``slots[i]``; ``first`` marks the
+    first entry of each slot in sorted order.
+    """
+    order = np.argsort(slots, kind="stable")
+    so = slots[order]
+    first = np.empty(so.size, dtype=bool)
+    first[:1] = True
+    np.not_equal(so[1:], so[:-1], out=first[1:])
+    idx = np.arange(so.size)
+    rank_sorted = idx - np.maximum.accumulate(np.where(first, idx, 0))
+    rank = np.empty_like(rank_sorted)
+    rank[order] = rank_sorted
+    return order, rank, first
+
+
+def _solve_upper(R: FloatArray, r: FloatArray) -> FloatArray:
+    """Back substitution ``R theta = r`` for a stack of small upper-triangular ``R``."""
+    q = R.shape[-1]
+    theta = np.empty_like(r)
+    for p in range(q - 1, -1, -1):
+        acc = r[:, p] - np.einsum("sk,sk->s", R[:, p, p + 1 :], theta[:, p + 1 :])
+        theta[:, p] = acc / R[:, p, p]
+    return theta
+
+
+def _solve_lower_transposed(R: FloatArray, w: FloatArray) -> FloatArray:
+    """Forward substitution ``R^T u = w`` for a stack of small upper-triangular ``R``."""
+    q = R.shape[-1]
+    u = np.empty_like(w)
+    for p in range(q):
+        acc = w[:, p] - np.einsum("sk,sk->s", R[:, :p, p], u[:, :p])
+        u[:, p] = acc / R[:, p, p]
+    return u
+
+
+class StyleEstimator:
+    """Style estimates for many (observer, target) pairs, updated in one vectorised call per step.
+
+    Pairs are addressed by integer *slots* obtained from :meth:`slots` (``observer_uid``,
+    ``target_uid`` -> slot); the state of all pairs lives in arrays.
+    """
+
+    def __init__(self, config: EstimatorConfig | None = None, capacity: int = 64) -> None:
+        self.config = config or EstimatorConfig()
+        self._keys = np.zeros(0, dtype=np.int64)  # sorted pair keys
+        self._key_slot = np.zeros(0, dtype=np.intp)  # slot of each sorted key
+        self._n = 0
+        self._alloc(max(capacity, 1))
+
+    # -- storage -----------------------------------------------------------------------------
+    def _alloc(self, cap: int) -> None:
+        q, w = self.config.q, self.config.window
+        old = getattr(self, "_cap", 0)
+        fields = {
+            "R": (cap, q, q),
+            "r": (cap, q),
+            "theta": (cap, q),
+            "h_ref": (cap,),
+            "n_used": (cap,),
+            "established": (cap,),
+            "stable": (cap,),
+            "buf_h": (cap, w),
+            "buf_y": (cap, w),
+            "buf_n": (cap,),
+            "buf_pos": (cap,),
+            "since": (cap,),
+            "wait": (cap,),
+            "observer": (cap,),
+            "target": (cap,),
+        }
+        dtypes = {
+            "n_used": np.int64,
+            "stable": np.int64,
+            "buf_n": np.int64,
+            "buf_pos": np.int64,
+            "since": np.int64,
+            "wait": np.int64,
+            "established": bool,
+            "observer": np.int64,
+            "target": np.int64,
+        }
+        for name, shape in fields.items():
+            arr = np.zeros(shape, dtype=dtypes.get(name, np.float64))
+            if name == "wait":
+                arr[:] = q + 1
+            if name == "R":
+                arr[:] = np.sqrt(self.config.ridge) * np.eye(q)
+            if old:
+                arr[:old] = getattr(self, "_" + name)[:old]
+            setattr(self, "_" + name, arr)
+        self._cap = cap
+
+    @property
+    def n_pairs(self) -> int:
+        """Number of (observer, target) pairs seen so far."""
+        return self._n
+
+    def slots(self, observer: ArrayLike, target: ArrayLike) -> IntArray:
+        """Slots of the given (observer, target) integer-id pairs, creating new ones as needed.
+
+        Ids must be in ``[0, 2^31)``. Vectorised: a sorted key array and ``searchsorted``.
+        """
+        obs = np.asarray(observer, dtype=np.int64).reshape(-1)
+        tgt = np.asarray(target, dtype=np.int64).reshape(-1)
+        keys = (obs << 31) | tgt
+        pos = np.searchsorted(self._keys, keys)
+        found = pos < self._keys.size
+        found[found] = self._keys[pos[found]] == keys[found]
+        if not np.all(found):
+            new_keys, first = np.unique(keys[~found], return_index=True)
+            n_new = new_keys.size
+            if self._n + n_new > self._cap:
+                cap = self._cap
+                while cap < self._n + n_new:
+                    cap *= 2
+                self._alloc(cap)
+            new_slots = np.arange(self._n, self._n + n_new)
+            self._observer[new_slots] = obs[~found][first]
+            self._target[new_slots] = tgt[~found][first]
+            self._n += n_new
+            merged = np.concatenate([self._keys, new_keys])
+            merged_slots = np.concatenate([self._key_slot, new_slots])
+            order = np.argsort(merged, kind="stable")
+            self._keys, self._key_slot = merged[order], merged_slots[order]
+            pos = np.searchsorted(self._keys, keys)
+        return self._key_slot[pos]
+
+    def forget(self, slots: ArrayLike) -> None:
+        """Reset the given pairs (e.g. when a vehicle left the network); their slots stay valid."""
+        s = np.asarray(slots, dtype=np.intp)
+        for name in ("R", "r", "theta", "h_ref", "n_used", "stable", "buf_n", "buf_pos", "since"):
+            getattr(self, "_" + name)[s] = 0
+        self._R[s] = np.sqrt(self.config.ridge) * np.eye(self.config.q)
+        self._established[s] = False
+        self._wait[s] = self.config.q + 1
+
+    # -- update ------------------------------------------------------------------------------
+    def update(
+        self,
+        slots: ArrayLike,
+        h: ArrayLike,
+        y: ArrayLike,
+        saturated: ArrayLike | None = None,
+        scale: ArrayLike | None = None,
+    ) -> UpdateReport:
+        """Feed one step's samples; several samples may belong to one slot.
+
+        ``h`` [m^2], ``y = -hdot`` [m^2/s] and ``scale`` from :func:`style_samples`; ``saturated``
+        (bool) marks samples where the target was at an acceleration limit (see
+        :meth:`saturated`). Samples with ``y < significance * scale`` are dropped as rounding.
+        """
+        cfg = self.config
+        q = cfg.q
+        slots = np.asarray(slots, dtype=np.intp).reshape(-1)
+        h = np.asarray(h, dtype=np.float64).reshape(-1)
+        y = np.asarray(y, dtype=np.float64).reshape(-1)
+        sat = (
+            np.zeros(h.size, dtype=bool)
+            if saturated is None
+            else np.asarray(saturated, dtype=bool).reshape(-1)
+        )
+        gated = np.isfinite(h) & np.isfinite(y) & (h > 0) & (y > 0) & ~sat
+        if scale is not None:
+            gated &= y >= cfg.significance * np.asarray(scale, dtype=np.float64).reshape(-1)
+        accepted = np.zeros(h.size, dtype=bool)
+        if not np.any(gated):
+            return UpdateReport(accepted, gated, np.zeros(0, dtype=np.intp))
+
+        gi = np.flatnonzero(gated)
+        gs, gh, gy = slots[gi], h[gi], y[gi]
+        # A pair's reference h is its first informative sample's h.
+        fresh = self._h_ref[gs] == 0
+        if np.any(fresh):
+            first_slot, first_idx = np.unique(gs[fresh], return_index=True)
+            self._h_ref[first_slot] = gh[fresh][first_idx]
+        order, rank, first = _group_ranks(gs)
+        self._push(gs, gh, gy, order, rank, first)
+
+        est = self._established[gs]
+        frozen = est & (self._stable[gs] >= cfg.converge_updates)
+        learning = est & ~frozen
+        href = self._h_ref[gs]
+        z = _powers(gh / href, q)
+        yn = gy / href
+        rel = np.full(gi.size, np.inf)
+        if np.any(frozen):
+            # A converged estimate is frozen (the paper's Algorithm 1 stops learning then);
+            # samples only monitor it: relative residual against the estimate.
+            sf = gs[frozen]
+            rel[frozen] = 1.0 - np.einsum("sq,sq->s", z[frozen], self._theta[sf]) / yn[frozen]
+        if np.any(learning):
+            # Standardised prediction error of the weighted row w = z / y against the pair's
+            # fit: e / sqrt(1 + w^T S^-1 w). It is the rise in the fit's residual norm if the
+            # sample joined, so a binding sample passes even where the estimate extrapolates
+            # poorly (a direction the data have not pinned down yet), and any other fails.
+            se = gs[learning]
+            wz = z[learning] / yn[learning, None]
+            e = 1.0 - np.einsum("sq,sq->s", wz, self._theta[se])
+            u = _solve_lower_transposed(self._R[se], wz)
+            rel[learning] = e / np.sqrt(1.0 + np.einsum("sq,sq->s", u, u))
+        on_env = learning & (np.abs(rel) <= cfg.envelope_tol)
+        monitored = frozen & (np.abs(rel) <= cfg.envelope_tol)
+        accepted[gi[monitored]] = True
+        above = est & (rel > cfg.envelope_tol)
+
+        touched = []
+        if np.any(on_env):
+            s_on = gs[on_env]
+            # Keep features near 1: move a pair's units when h drifted a decade from h_ref.
+            drift = np.abs(np.log10(gh[on_env] / href[on_env])) > 1.0
+            if np.any(drift):
+                moved, first = np.unique(s_on[drift], return_index=True)
+                self._rescale(moved, gh[on_env][drift][first])
+                href = self._h_ref[gs]
+                z = _powers(gh / href, q)
+                yn = gy / href
+            self._rotate_in(s_on, z[on_env] / yn[on_env, None], rank[on_env])
+            np.add.at(self._n_used, s_on, 1)
+            accepted[gi[on_env]] = True
+            touched.append(s_on if rank.max(initial=0) == 0 else np.unique(s_on))
+
+        # Pairs to (re-)establish from their buffers: contradicted ones, and pairs without an
+        # estimate that gathered enough new samples since their last attempt. The wait doubles
+        # after each failed attempt (up to the window), so pairs that never interact bindingly
+        # (free driving behind a slower car, say) cost little.
+        contra = np.unique(gs[above])
+        pending = gs[~est & (rank == 0)]
+        pending = pending[(self._buf_n[pending] >= q + 1) & (self._since[pending] >= self._wait[pending])]
+        candidates = np.union1d(contra, pending)
+        if candidates.size:
+            ok = self._establish(candidates)
+            self._since[candidates] = 0
+            self._wait[candidates] = np.where(ok, q + 1, np.minimum(2 * self._wait[candidates], cfg.max_wait))
+            if np.any(ok):
+                touched.append(candidates[ok])
+                # Samples of this step that ended up in a fresh fit count as accepted.
+                refit = np.isin(gs, candidates[ok])
+                accepted[gi[refit]] = True
+            # A contradicted pair that cannot be re-established loses its estimate.
+            lost = np.isin(candidates, contra) & ~ok
+            self._established[candidates[lost]] = False
+
+        if len(touched) > 1:
+            updated = np.unique(np.concatenate(touched))
+        else:
+            updated = touched[0] if touched else np.zeros(0, np.intp)
+        if updated.size:
+            self._solve(updated)
+        return UpdateReport(accepted, gated, updated)
+
+    def _rescale(self, slots: IntArray, new_href: FloatArray) -> None:
+        """Express pairs in new units ``h_ref -> new_href`` without losing their information.
+
+        With ``rho = new/old`` and ``D = diag(rho^(2p-1))`` the old features are ``z_old = D z_new``
+        and ``theta_new = D theta_old / rho``, so ``R_new = R_old D^-1`` and ``r_new = r_old / rho``
+        (the least-squares objective is only scaled by ``1/rho^2``).
+        """
+        old = self._h_ref[slots]
+        ratio = new_href / old
+        exps = 2 * np.arange(self.config.q) + 1
+        D = ratio[:, None] ** exps
+        self._R[slots] = self._R[slots] / D[:, None, :]
+        self._r[slots] = self._r[slots] / ratio[:, None]
+        self._theta[slots] = self._theta[slots] * D / ratio[:, None]
+        self._h_ref[slots] = new_href
+
+    def _rotate_in(self, slots: IntArray, w: FloatArray, rank: IntArray) -> None:
+        """Add weighted rows ``(w, 1)`` to the square-root information ``(R, r)`` by Givens rotations.
+
+        Samples of one slot are applied in turn, grouped by their ``rank`` within the slot.
+        """
+        q = self.config.q
+        for k in range(int(rank.max(initial=0)) + 1):
+            sel = np.flatnonzero(rank == k) if k or rank.any() else slice(None)
+            sl = slots[sel]
+            R = self._R[sl]
+            r = self._r[sl]
+            zz = w[sel].copy()
+            yy = np.ones(zz.shape[0])
+            for p in range(q):
+                # R's diagonal never vanishes (the ridge floor), so the rotation is defined.
+                a, bz = R[:, p, p], zz[:, p]
+                inv = 1.0 / np.hypot(a, bz)
+                cos = (a * inv)[:, None]
+                sin = (bz * inv)[:, None]
+                Rp = R[:, p, p:]
+                Zp = zz[:, p:]
+                R[:, p, p:], zz[:, p:] = cos * Rp + sin * Zp, cos * Zp - sin * Rp
+                rp = r[:, p]
+                r[:, p], yy = cos[:, 0] * rp + sin[:, 0] * yy, cos[:, 0] * yy - sin[:, 0] * rp
+            self._R[sl] = R
+            self._r[sl] = r
+
+    def _push(
+        self,
+        gs: IntArray,
+        gh: FloatArray,
+        gy: FloatArray,
+        order: IntArray,
+        rank: IntArray,
+        first: BoolArray,
+    ) -> None:
+        """Append samples to the pairs' ring buffers (several per slot kept in call order)."""
+        w = self.config.window
+        pos = (self._buf_pos[gs] + rank) % w
+        self._buf_h[gs, pos] = gh
+        self._buf_y[gs, pos] = gy
+        so = gs[order]
+        starts = np.flatnonzero(first)
+        u = so[starts]
+        count = np.diff(np.append(starts, so.size))
+        self._buf_pos[u] = (self._buf_pos[u] + count) % w
+        self._buf_n[u] = np.minimum(self._buf_n[u] + count, w)
+        self._since[u] += count
+
+    def _establish(self, cand: IntArray) -> BoolArray:
+        """Find each candidate's binding samples in its buffer, all candidates at once.
+
+        A binding row persists over consecutive steps, so the search starts from the newest
+        ``q + 1`` samples (or every 2nd, 3rd, ... newest, up to ``max_partners``, when the target
+        has several partners a step): if one ``theta`` fits them (relative residual within
+        ``envelope_tol``) and no buffered sample lies above it, the other samples are tried one at
+        a time, newest first, and kept when the fit stays exact; samples that break it (free
+        driving, another row binding) are skipped. Fits are weighted ridge least squares by QR of the stacked ``[z / y; sqrt(ridge) I]`` (a skipped
+        sample is a zero row). On success the pair's ``R, r`` are replaced by the fit's, in units of
+        the geometric mean of its kept ``h``.
+        """
+        cfg = self.config
+        q, w = cfg.q, cfg.window
+        n_buf = self._buf_n[cand]
+        # Every ring in time order, newest first; column j is the j-th newest sample.
+        newest = (self._buf_pos[cand] - 1) % w
+        cols = (newest[:, None] - np.arange(w)[None, :]) % w
+        hb = np.take_along_axis(self._buf_h[cand], cols, axis=1)
+        yb = np.take_along_axis(self._buf_y[cand], cols, axis=1)
+        valid = np.arange(w)[None, :] < n_buf[:, None]
+        hb = np.where(valid, hb, 1.0)
+        yb = np.where(valid, yb, 1.0)
+        # Units of each fit: the geometric mean of the buffered h keeps every z_p near 1.
+        href = np.exp(np.sum(np.where(valid, np.log(hb), 0.0), axis=1) / np.maximum(n_buf, 1))
+        z = _powers(hb / href[:, None], q)  # (C, W, q)
+        yn = yb / href[:, None]
+        ridge_rows = np.broadcast_to(np.sqrt(cfg.ridge) * np.eye(q), (cand.size, q, q))
+
+        def fit(idx: IntArray, keep: BoolArray):
+            # Rows weighted by 1/y: relative residuals, as y spans decades along with h.
+            zk = np.where(keep[:, :, None], z[idx] / yn[idx, :, None], 0.0)
+            Q, R = np.linalg.qr(np.concatenate([zk, ridge_rows[idx]], axis=1))
+            r = Q[:, :w, :].sum(axis=1, where=keep[:, :, None])
+            theta = np.linalg.solve(R, r[..., None])[..., 0]
+            rel = (yn[idx] - np.einsum("cwq,cq->cw", z[idx], theta)) / np.abs(yn[idx])
+            # No sign test on theta: over a narrow range of h its components are barely
+            # identifiable and rounding makes zero weights slightly negative.
+            exact = np.all(~keep | (np.abs(rel) <= cfg.envelope_tol), axis=1)
+            # The binding samples are the upper envelope of the data (kappa(h) >= y for all): a
+            # fit with a buffered sample above it came from rows that did not bind.
+            exact &= ~np.any(valid[idx] & (rel > cfg.envelope_tol), axis=1)
+            return exact, R, r
+
+        ok = np.zeros(cand.size, dtype=bool)
+        keep = np.zeros((cand.size, w), dtype=bool)
+        fit_R = np.zeros((cand.size, q, q))
+        fit_r = np.zeros((cand.size, q))
+        # Seeds: q + 1 newest samples taken every `stride`-th (from each offset), for a target that
+        # meets several partners a step (one sample each, in a fixed order) of which one binds.
+        seeds = [
+            offset + np.arange(q + 1) * stride
+            for stride in range(1, cfg.max_partners + 1)
+            for offset in range(stride)
+        ]
+        for pos in seeds:
+            idx = np.flatnonzero(~ok & (n_buf > pos[-1]))
+            if not idx.size:
+                continue
+            seed = np.zeros((idx.size, w), dtype=bool)
+            seed[:, pos] = True
+            exact, R, r = fit(idx, seed)
+            won = idx[exact]
+            ok[won] = True
+            keep[won] = seed[exact]
+            fit_R[won], fit_r[won] = R[exact], r[exact]
+        idx = np.flatnonzero(ok)
+        for j in range(1, w):
+            grow = idx[valid[idx, j] & ~keep[idx, j]]
+            if not grow.size:
+                continue
+            trial = keep[grow].copy()
+            trial[:, j] = True
+            exact, R, r = fit(grow, trial)
+            g = grow[exact]
+            keep[g, j] = True
+            fit_R[g], fit_r[g] = R[exact], r[exact]
+        s = cand[ok]
+        if s.size:
+            self._R[s] = fit_R[ok]
+            self._r[s] = fit_r[ok]
+            self._h_ref[s] = href[ok]
+            self._n_used[s] = keep[ok].sum(axis=1)
+            self._established[s] = True
+            self._stable[s] = 0
+        return ok
+
+    def _solve(self, s: IntArray) -> None:
+        """Re-solve ``R theta = r`` for the given pairs and update convergence and conditioning."""
+        cfg = self.config
+        R = self._R[s]
+        theta = _solve_upper(R, self._r[s])
+        old = self._theta[s]
+        change = np.linalg.norm(theta - old, axis=1) / np.maximum(np.linalg.norm(theta, axis=1), 1e-300)
+        stable = np.where(change <= cfg.converge_tol, self._stable[s] + 1, 0)
+        self._stable[s] = stable
+        self._theta[s] = theta
+
+    # -- read-out ----------------------------------------------------------------------------
+    def alpha(self, slots: ArrayLike) -> FloatArray:
+        """Estimated ``alpha`` in the paper's units, shape ``(s, q)``; NaN rows where not established."""
+        s = np.asarray(slots, dtype=np.intp)
+        exps = 2.0 * np.arange(self.config.q)
+        href = self._h_ref[s][..., None]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            alpha = self._theta[s] / href**exps
+        return np.where(self._established[s][..., None], alpha, np.nan)
+
+    def theta(self, slots: ArrayLike) -> FloatArray:
+        """Estimates in normalised units ``theta_p = alpha_p h_ref^(2p-2)`` [1/s]."""
+        s = np.asarray(slots, dtype=np.intp)
+        return np.where(self._established[s][..., None], self._theta[s], np.nan)
+
+    def h_ref(self, slots: ArrayLike) -> FloatArray:
+        """Each pair's reference barrier value [m^2]."""
+        return self._h_ref[np.asarray(slots, dtype=np.intp)].copy()
+
+    def samples_used(self, slots: ArrayLike) -> NDArray[np.int64]:
+        """Number of samples in each pair's current fit."""
+        return self._n_used[np.asarray(slots, dtype=np.intp)].copy()
+
+    def established(self, slots: ArrayLike) -> BoolArray:
+        """Whether each pair has an estimate."""
+        return self._established[np.asarray(slots, dtype=np.intp)].copy()
+
+    def converged(self, slots: ArrayLike) -> BoolArray:
+        """Whether each pair's estimate met the convergence criterion."""
+        s = np.asarray(slots, dtype=np.intp)
+        return self._established[s] & (self._stable[s] >= self.config.converge_updates)
+
+    def condition(self, slots: ArrayLike) -> FloatArray:
+        """Condition number of ``R`` (the square root of ``S``) in the pair's units: an excitation
+        figure; relative errors in the data are amplified by up to this factor in the estimate."""
+        s = np.asarray(slots, dtype=np.intp).reshape(-1)
+        sv = np.linalg.svd(self._R[s], compute_uv=False)
+        cond = sv[:, 0] / np.maximum(sv[:, -1], 1e-300)
+        return np.where(self._established[s], cond, np.inf)
+
+    def pairs(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """Observer and target ids of every slot, in slot order."""
+        return self._observer[: self._n].copy(), self._target[: self._n].copy()
+
+    @staticmethod
+    def saturated(a_j: ArrayLike, a_min_j: ArrayLike, a_max_j: ArrayLike, tol: float = 1e-3) -> BoolArray:
+        """Whether the target's acceleration is within ``tol`` [m/s^2] of one of its limits."""
+        a = np.asarray(a_j, dtype=np.float64)
+        return (a <= np.asarray(a_min_j) + tol) | (a >= np.asarray(a_max_j) - tol)

@@ -1,0 +1,536 @@
+"""The batched P-CBF safety filter: one call per step for all controlled vehicles.
+
+For every vehicle ``i`` the filter solves
+
+    minimise   ||a_i - a_nom,i||^2
+    subject to a_min,i <= a_i <= a_max,i                    (element-wise)
+               c_k . a_i <= d_k     for every row k of vehicle i
+
+where ``a_i`` is a scalar longitudinal acceleration [m/s^2] (``dim == 1``, the SUMO case) or a 2-D
+acceleration (``dim == 2``, the paper's double integrator). The vehicles are independent, so the batch is
+one block-diagonal problem.
+
+Backends
+--------
+``exact`` (default, ``dim == 1`` only)
+    The closed-form solution of the one-variable QP, vectorised in numpy. Rows with ``c_k > 0`` (the
+    neighbour lies ahead along the ego's heading) are upper bounds ``a <= d_k / c_k``, rows with
+    ``c_k < 0`` lower bounds; ``lo = max(a_min, lower bounds)``, ``hi = min(a_max, upper bounds)`` and
+    ``a* = clip(a_nom, lo, hi)`` whenever ``lo <= hi``.
+``osqp``
+    OSQP on one block-diagonal problem for all vehicles, set up once and updated in place each step
+    (it is set up again only when the batch outgrows its capacity). Every row is normalised to
+    acceleration units and carries a slack ``s_k >= 0`` with an exact (L1) penalty ``rho * s_k``; when
+    the rows are feasible and ``rho`` exceeds the multipliers the slack is zero and the answer is that
+    of the hard QP (tolerances 1e-10 with polishing: it matches ``exact`` to 1e-6 and better).
+
+What happens when the rows cannot all be met
+--------------------------------------------
+No backend ever returns a non-finite or out-of-bounds acceleration; every vehicle gets a status:
+
+``OPTIMAL``  all rows and bounds hold.
+``RELAXED``  some rows could not be met, and the filter kept the bounds and relaxed rows:
+             ``exact`` keeps every row of a neighbour *ahead* (upper bounds) and relaxes the rows of
+             neighbours behind, taking ``a = hi`` (closest to them); ``osqp`` takes the least total
+             normalised violation (L1 slack). A row with ``c = 0`` and ``d < 0`` (the ego's
+             acceleration cannot change it) is always relaxed.
+``FALLBACK`` even the rows ahead cannot be met within the bounds (or the input/solver failed): the
+             vehicle gets its fallback acceleration, by default ``a_min`` -- maximum braking toward the
+             conflict ahead.
+
+``slack`` is the largest row residual ``max(c . a - d, 0)`` of each vehicle, in the rows' own units
+(for P-CBF rows, m^2/s: how much the condition ``hdot + kappa(h) >= 0`` is violated by).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import sys
+from dataclasses import dataclass, field
+from enum import IntEnum
+from typing import Literal, Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+BoolArray = NDArray[np.bool_]
+
+__all__ = [
+    "ACTIVE_TOL",
+    "C_EPS",
+    "ExactFilter",
+    "FilterProblem",
+    "FilterResult",
+    "FilterStatus",
+    "OsqpFilter",
+    "SafetyFilter",
+    "make_filter",
+]
+
+C_EPS = 1e-12
+"""[row units per m/s^2] a row coefficient at or below this is treated as zero (no control authority)."""
+
+ACTIVE_TOL = 1e-9
+"""[m/s^2] a row is *active* when the answer lies within this distance of its bound."""
+
+INTERVENTION_TOL = 1e-9
+"""[m/s^2] the filter *intervened* when it moved the (box-clipped) nominal by more than this."""
+
+
+class FilterStatus(IntEnum):
+    """Per-vehicle outcome of a filter step."""
+
+    OPTIMAL = 0
+    RELAXED = 1
+    FALLBACK = 2
+
+
+@dataclass(frozen=True)
+class FilterProblem:
+    """One step's batch: ``n`` vehicles, ``m`` rows, acceleration dimension ``dim``.
+
+    Attributes
+    ----------
+    a_nom, a_min, a_max : (n,) or (n, dim) nominal acceleration and bounds [m/s^2].
+    row_vehicle : (m,) index of the vehicle each row belongs to.
+    row_c : (m,) or (m, dim) row coefficients ``c_k``.
+    row_d : (m,) right-hand sides ``d_k``.
+    fallback : optional (n,) or (n, dim) acceleration used on ``FALLBACK``; default ``a_min`` for
+        ``dim == 1`` (maximum braking) and the box-clipped zero vector for ``dim == 2``.
+    """
+
+    a_nom: FloatArray
+    a_min: FloatArray
+    a_max: FloatArray
+    row_vehicle: IntArray
+    row_c: FloatArray
+    row_d: FloatArray
+    fallback: FloatArray | None = None
+
+    @classmethod
+    def build(
+        cls,
+        a_nom: ArrayLike,
+        a_min: ArrayLike,
+        a_max: ArrayLike,
+        row_vehicle: ArrayLike = (),
+        row_c: ArrayLike = (),
+        row_d: ArrayLike = (),
+        fallback: ArrayLike | None = None,
+    ) -> FilterProblem:
+        """Convert and check shapes (scalars broadcast over vehicles); raise ``ValueError`` if wrong."""
+        a_nom = np.asarray(a_nom, dtype=np.float64)
+        if a_nom.ndim not in (1, 2):
+            raise ValueError(f"a_nom must have shape (n,) or (n, dim), got {a_nom.shape}")
+        a_min = np.broadcast_to(np.asarray(a_min, dtype=np.float64), a_nom.shape).copy()
+        a_max = np.broadcast_to(np.asarray(a_max, dtype=np.float64), a_nom.shape).copy()
+        if np.any(a_min > a_max):
+            k = int(np.flatnonzero((a_min > a_max).reshape(len(a_nom), -1).any(axis=1))[0])
+            raise ValueError(f"a_min > a_max for vehicle {k}")
+        if not (np.all(np.isfinite(a_min)) and np.all(np.isfinite(a_max))):
+            raise ValueError("acceleration bounds must be finite")
+        row_vehicle = np.asarray(row_vehicle, dtype=np.intp).reshape(-1)
+        m = row_vehicle.size
+        row_c = np.asarray(row_c, dtype=np.float64).reshape((m, *a_nom.shape[1:]))
+        row_d = np.asarray(row_d, dtype=np.float64).reshape(m)
+        if m and (row_vehicle.min() < 0 or row_vehicle.max() >= len(a_nom)):
+            raise ValueError("row_vehicle holds an index outside [0, n)")
+        fb = None
+        if fallback is not None:
+            fb = np.broadcast_to(np.asarray(fallback, dtype=np.float64), a_nom.shape).copy()
+        return cls(a_nom, a_min, a_max, row_vehicle, row_c, row_d, fb)
+
+    @property
+    def n(self) -> int:
+        """Number of vehicles."""
+        return int(self.a_nom.shape[0])
+
+    @property
+    def m(self) -> int:
+        """Number of rows."""
+        return int(self.row_vehicle.size)
+
+    @property
+    def dim(self) -> int:
+        """Dimension of each vehicle's acceleration (1: longitudinal, 2: planar)."""
+        return 1 if self.a_nom.ndim == 1 else int(self.a_nom.shape[1])
+
+    def fallback_accel(self) -> FloatArray:
+        """The acceleration each vehicle gets on ``FALLBACK`` (always inside the bounds)."""
+        if self.fallback is not None:
+            return np.clip(self.fallback, self.a_min, self.a_max)
+        if self.dim == 1:
+            return self.a_min.copy()
+        return np.clip(np.zeros_like(self.a_nom), self.a_min, self.a_max)
+
+
+@dataclass(frozen=True)
+class FilterResult:
+    """The safe accelerations of one step, with per-vehicle and per-row diagnostics."""
+
+    accel: FloatArray  # (n,) or (n, dim) [m/s^2], always finite and inside the bounds
+    status: NDArray[np.int8]  # (n,) FilterStatus values
+    intervened: BoolArray  # (n,) the filter moved the box-clipped nominal
+    active: BoolArray  # (m,) row is binding (or violated) at the answer
+    slack: FloatArray  # (n,) largest row residual max(c.a - d, 0) [row units]
+    residual: FloatArray  # (m,) c.a - d [row units]; <= 0 means the row holds
+    backend: str
+    info: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def n_relaxed(self) -> int:
+        """Vehicles whose rows were relaxed this step."""
+        return int(np.count_nonzero(self.status == FilterStatus.RELAXED))
+
+    @property
+    def n_fallback(self) -> int:
+        """Vehicles that fell back this step."""
+        return int(np.count_nonzero(self.status == FilterStatus.FALLBACK))
+
+    @property
+    def infeasible(self) -> BoolArray:
+        """Vehicles whose constraints could not all be met (RELAXED or FALLBACK)."""
+        return self.status != FilterStatus.OPTIMAL
+
+
+class SafetyFilter(Protocol):
+    """Anything that turns a :class:`FilterProblem` into a :class:`FilterResult`."""
+
+    name: str
+
+    def solve(self, problem: FilterProblem) -> FilterResult: ...
+
+
+def _row_dot(row_c: FloatArray, a_rows: FloatArray) -> FloatArray:
+    return row_c * a_rows if row_c.ndim == 1 else np.einsum("md,md->m", row_c, a_rows)
+
+
+def _diagnose(
+    problem: FilterProblem,
+    accel: FloatArray,
+    status: NDArray[np.int8],
+    backend: str,
+    info: dict[str, float] | None = None,
+) -> FilterResult:
+    """Residuals, active rows, slack and intervention flags of an answer (shared by all backends)."""
+    veh = problem.row_vehicle
+    residual = _row_dot(problem.row_c, accel[veh]) - problem.row_d
+    cnorm = np.abs(problem.row_c) if problem.dim == 1 else np.linalg.norm(problem.row_c, axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        active = np.where(cnorm > C_EPS, residual / cnorm >= -ACTIVE_TOL, residual > 0)
+    slack = np.zeros(problem.n)
+    if problem.m:
+        # A NaN row (broken input) has unknown slack: report it as infinite.
+        np.maximum.at(slack, veh, np.where(np.isnan(residual), np.inf, np.maximum(residual, 0.0)))
+    box_nominal = np.clip(problem.a_nom, problem.a_min, problem.a_max)
+    moved = np.abs(accel - box_nominal)
+    if problem.dim > 1:
+        moved = moved.max(axis=1)
+    intervened = ~(moved <= INTERVENTION_TOL)  # NaN nominal counts as an intervention
+    return FilterResult(accel, status, intervened, active, slack, residual, backend, info or {})
+
+
+class ExactFilter:
+    """Closed-form batched solver of the one-variable QP (see the module docstring)."""
+
+    name = "exact"
+
+    def solve(self, problem: FilterProblem) -> FilterResult:
+        """Solve every vehicle's QP at once: O(n + m) numpy work, no Python loop over vehicles."""
+        if problem.dim != 1:
+            raise ValueError("the exact backend solves 1-D accelerations only; use backend='osqp'")
+        n = problem.n
+        veh, c, d = problem.row_vehicle, problem.row_c, problem.row_d
+        upper = c > C_EPS
+        lower = c < -C_EPS
+        flat = ~(upper | lower)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            bound = d / c
+        hi_rows = np.full(n, np.inf)
+        lo_rows = np.full(n, -np.inf)
+        np.minimum.at(hi_rows, veh[upper], bound[upper])
+        np.maximum.at(lo_rows, veh[lower], bound[lower])
+        # A row the ego cannot influence (c = 0) that already fails, or a NaN anywhere, cannot be met.
+        unmet_flat = np.zeros(n, dtype=bool)
+        unmet_flat[veh[flat & ~(d >= 0)]] = True
+        broken = np.zeros(n, dtype=bool)
+        broken[veh[~(np.isfinite(c) & ~np.isnan(d))]] = True
+        broken |= ~np.isfinite(problem.a_nom)
+
+        lo = np.maximum(problem.a_min, lo_rows)
+        hi = np.minimum(problem.a_max, hi_rows)
+        feasible = lo <= hi
+        ahead_ok = hi >= problem.a_min  # the rows of neighbours ahead can be met within the bounds
+
+        accel = np.where(feasible, np.clip(problem.a_nom, lo, np.maximum(lo, hi)), hi)
+        status = np.where(feasible & ~unmet_flat, FilterStatus.OPTIMAL, FilterStatus.RELAXED).astype(np.int8)
+        fail = (~feasible & ~ahead_ok) | broken
+        if np.any(fail):
+            accel = np.where(fail, problem.fallback_accel(), accel)
+            status[fail] = FilterStatus.FALLBACK
+        # Keep the box exactly even where the fallback or a bound came from rounding.
+        accel = np.clip(accel, problem.a_min, problem.a_max)
+        return _diagnose(problem, accel, status, self.name)
+
+
+@contextlib.contextmanager
+def _quiet_stdout():
+    """Silence C-level stdout: OSQP's polishing can print even with ``verbose=False``."""
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):
+        yield
+        return
+    sys.stdout.flush()
+    saved = os.dup(fd)
+    with open(os.devnull, "wb") as devnull:
+        os.dup2(devnull.fileno(), fd)
+    try:
+        yield
+    finally:
+        os.dup2(saved, fd)
+        os.close(saved)
+
+
+class OsqpFilter:
+    """OSQP backend: one block-diagonal QP with slacks, set up once and updated each step.
+
+    Layout (``N`` vehicle slots, ``R`` row slots per vehicle, ``D = dim``)::
+
+        x = [a (N*D), s (N*R)]
+        min  sum (a - a_nom)^2 + rho * sum s
+        s.t. cn_k . a_i - s_k <= dn_k        (row k of vehicle i, normalised by ||c_k||)
+             a_min <= a <= a_max
+             s >= 0
+
+    The sparsity pattern depends only on ``(N, R, D)``; a step writes new values with
+    ``update(q, l, u, Ax)``. Unused slots get zero coefficients and an infinite upper bound.
+
+    Parameters
+    ----------
+    eps : OSQP ``eps_abs`` and ``eps_rel``. The default 1e-3 would leave rows violated by up to
+        0.03 m/s^2; 1e-10 with polishing does not.
+    max_iter : OSQP iteration limit.
+    rho_factor : the L1 penalty is ``rho = rho_factor * (1 + 2 max|a|)``, above the largest possible
+        multiplier of a normalised 1-D row (``2 |a - a_nom|``).
+    row_tol : [m/s^2] post-check tolerance; an answer violating an unrelaxed row (or the bounds) by
+        more is replaced by the fallback (1-D: the closed-form answer; 2-D: ``fallback_accel``).
+    """
+
+    name = "osqp"
+
+    def __init__(
+        self,
+        eps: float = 1e-10,
+        max_iter: int = 20000,
+        rho_factor: float = 10.0,
+        row_tol: float = 1e-9,
+        min_vehicles: int = 8,
+        min_rows_per_vehicle: int = 2,
+    ) -> None:
+        self.eps = eps
+        self.max_iter = max_iter
+        self.rho_factor = rho_factor
+        self.row_tol = row_tol
+        self._cap = (min_vehicles, min_rows_per_vehicle, 0)
+        self._solver = None
+        self._shape: tuple[int, int, int] | None = None
+        self.setups = 0  # how many times the problem was (re)built: a diagnostic for users
+
+    # -- structure ---------------------------------------------------------------------------
+    def _setup(self, n_cap: int, r_cap: int, dim: int) -> None:
+        import osqp
+        import scipy.sparse as sp
+
+        n_a, n_s = n_cap * dim, n_cap * r_cap
+        n_rows = n_s
+        # Columns of a_{i,d}: the R CBF rows of vehicle i, then its box row.
+        # Columns of s_{i,k}: its CBF row (-1), then its slack row (+1).
+        rows_a = np.arange(n_cap)[:, None, None] * r_cap + np.arange(r_cap)[None, None, :]
+        rows_a = np.broadcast_to(rows_a, (n_cap, dim, r_cap))
+        box_rows = n_rows + np.arange(n_a).reshape(n_cap, dim, 1)
+        a_idx = np.concatenate([rows_a, box_rows], axis=2).reshape(n_a, r_cap + 1)
+        s_idx = np.stack([np.arange(n_s), n_rows + n_a + np.arange(n_s)], axis=1)
+        indices = np.concatenate([a_idx.ravel(), s_idx.ravel()])
+        indptr = np.concatenate(
+            [np.arange(n_a + 1) * (r_cap + 1), n_a * (r_cap + 1) + np.arange(1, n_s + 1) * 2]
+        )
+        data = np.zeros(indices.size)
+        data.reshape(-1)[n_a * (r_cap + 1) :: 2] = -1.0  # -s in the CBF row
+        data.reshape(-1)[n_a * (r_cap + 1) + 1 :: 2] = 1.0  # s >= 0 row
+        # Box-row coefficients are 1.
+        a_block = data[: n_a * (r_cap + 1)].reshape(n_a, r_cap + 1)
+        a_block[:, r_cap] = 1.0
+        n_con = n_rows + n_a + n_s
+        A = sp.csc_matrix((data, indices, indptr), shape=(n_con, n_a + n_s))
+        P = sp.csc_matrix(
+            (
+                np.full(n_a, 2.0),
+                np.arange(n_a),
+                np.concatenate([np.arange(n_a + 1), np.full(n_s, n_a)]),
+            ),
+            shape=(n_a + n_s, n_a + n_s),
+        )
+        self._data = data.copy()
+        self._a_block_len = n_a * (r_cap + 1)
+        self._q = np.zeros(n_a + n_s)
+        self._l = np.zeros(n_con)
+        self._u = np.zeros(n_con)
+        self._l[:n_rows] = -np.inf
+        self._u[:n_rows] = np.inf
+        self._l[n_rows + n_a :] = 0.0
+        self._u[n_rows + n_a :] = np.inf
+        self._l[n_rows : n_rows + n_a] = -1.0
+        self._u[n_rows : n_rows + n_a] = 1.0
+        solver = osqp.OSQP()
+        with _quiet_stdout():
+            # OSQP's update writes into the matrix object given to setup: hand it a copy.
+            solver.setup(
+                P,
+                self._q.copy(),
+                A.copy(),
+                self._l.copy(),
+                self._u.copy(),
+                verbose=False,
+                eps_abs=self.eps,
+                eps_rel=self.eps,
+                eps_prim_inf=1e-12,
+                eps_dual_inf=1e-12,
+                max_iter=self.max_iter,
+                polishing=True,
+                polish_refine_iter=10,
+                warm_starting=True,
+            )
+        self._solver = solver
+        self._shape = (n_cap, r_cap, dim)
+        self.setups += 1
+
+    def _ensure_capacity(self, n: int, r_max: int, dim: int) -> None:
+        n_cap, r_cap, _ = self._shape or (*self._cap[:2], dim)
+        if self._shape is not None and self._shape[2] == dim and n <= n_cap and r_max <= r_cap:
+            return
+        while n_cap < n:
+            n_cap *= 2
+        while r_cap < r_max:
+            r_cap *= 2
+        self._setup(max(n_cap, 1), max(r_cap, 1), dim)
+
+    # -- solve -------------------------------------------------------------------------------
+    def solve(self, problem: FilterProblem) -> FilterResult:
+        """Solve the batch with OSQP; status checked on every solve and rows post-checked."""
+        n, m, dim = problem.n, problem.m, problem.dim
+        veh = problem.row_vehicle
+        counts = np.bincount(veh, minlength=n) if m else np.zeros(n, dtype=np.intp)
+        self._ensure_capacity(n, int(counts.max()) if n else 0, dim)
+        n_cap, r_cap, _ = self._shape
+        n_a, n_rows = n_cap * dim, n_cap * r_cap
+
+        a_nom = problem.a_nom.reshape(n, dim)
+        a_min = problem.a_min.reshape(n, dim)
+        a_max = problem.a_max.reshape(n, dim)
+        finite_nom = np.where(np.isfinite(a_nom), a_nom, np.clip(0.0, a_min, a_max))
+        c = problem.row_c.reshape(m, dim)
+        d = problem.row_d
+        good_row = np.all(np.isfinite(c), axis=1) & ~np.isnan(d)
+        cnorm = np.linalg.norm(c, axis=1)
+        live = good_row & (cnorm > C_EPS)
+        scale = np.where(live, cnorm, 1.0)
+        cn = np.where(live[:, None], c / scale[:, None], 0.0)
+        dn = np.where(good_row, d / scale, np.inf)
+
+        # Slot of each row: k-th row of its vehicle (rows need not be sorted).
+        order = np.argsort(veh, kind="stable")
+        starts = np.concatenate([[0], np.cumsum(counts)[:-1]]) if n else np.zeros(0, np.intp)
+        slot_k = np.empty(m, dtype=np.intp)
+        slot_k[order] = np.arange(m) - np.repeat(starts, counts)
+        slot = veh * r_cap + slot_k
+
+        scale_a = float(
+            np.max(np.abs(np.concatenate([finite_nom.ravel(), a_min.ravel(), a_max.ravel(), [0.0]])))
+        )
+        rho = self.rho_factor * (1.0 + 2.0 * scale_a)
+        q = self._q
+        q[:] = 0.0
+        q[: n * dim] = -2.0 * finite_nom.ravel()
+        q[n_a:] = rho
+        u = self._u
+        lo = self._l
+        u[:n_rows] = np.inf
+        u[slot] = dn
+        lo[n_rows : n_rows + n * dim] = a_min.ravel()
+        u[n_rows : n_rows + n * dim] = a_max.ravel()
+        lo[n_rows + n * dim : n_rows + n_a] = -1.0  # unused vehicle slots: any small box
+        u[n_rows + n * dim : n_rows + n_a] = 1.0
+        a_block = self._data[: self._a_block_len].reshape(n_cap, dim, r_cap + 1)
+        a_block[:, :, :r_cap] = 0.0
+        a_block[veh, :, slot_k] = cn
+
+        with _quiet_stdout():
+            self._solver.update(q=q, l=lo, u=u, Ax=self._data)
+            res = self._solver.solve(raise_error=False)
+        import osqp
+
+        solved = res.info.status_val == osqp.SolverStatus.OSQP_SOLVED
+        x = np.asarray(res.x, dtype=np.float64)
+        accel = x[: n * dim].reshape(n, dim) if solved else np.zeros((n, dim))
+        accel = np.clip(np.where(np.isfinite(accel), accel, 0.0), a_min, a_max)
+        if dim == 1:
+            accel = accel.reshape(n)
+
+        status = np.full(n, FilterStatus.OPTIMAL, dtype=np.int8)
+        result = _diagnose(problem, accel, status, self.name)
+        # Post-check in acceleration units: which rows are violated, and was that the slack's doing?
+        with np.errstate(divide="ignore", invalid="ignore"):
+            viol = np.where(live, result.residual / scale, np.where(good_row, result.residual, np.inf))
+        violated = np.zeros(n, dtype=bool)
+        violated[veh[viol > self.row_tol]] = True
+        slack_used = np.zeros(n, dtype=bool)
+        if solved:
+            s = x[n_a:][slot]
+            slack_used[veh[s > self.row_tol]] = True
+        broken = np.zeros(n, dtype=bool)
+        broken[veh[~good_row]] = True
+        broken |= ~np.all(np.isfinite(a_nom), axis=1)
+        relaxed = violated & slack_used & ~broken
+        fail = (violated & ~slack_used) | broken | (not solved)
+        status[relaxed] = FilterStatus.RELAXED
+        if np.any(fail):
+            if dim == 1 and not np.all(broken[fail]):
+                # OSQP did not give a trustworthy answer for these vehicles: the closed form does.
+                exact = ExactFilter().solve(problem).accel
+                fb = np.where(broken, problem.fallback_accel(), exact)
+            else:
+                fb = problem.fallback_accel()
+            accel = np.where(fail if dim == 1 else fail[:, None], fb, accel)
+            status[fail] = FilterStatus.FALLBACK
+            result = _diagnose(problem, accel, status, self.name)
+        info = {
+            "osqp_status": float(res.info.status_val),
+            "osqp_iter": float(res.info.iter),
+            "osqp_polish": float(res.info.status_polish),
+            "rho": rho,
+        }
+        return FilterResult(
+            result.accel,
+            status,
+            result.intervened,
+            result.active,
+            result.slack,
+            result.residual,
+            self.name,
+            info,
+        )
+
+
+def make_filter(backend: Literal["exact", "osqp"] = "exact", **options: float) -> SafetyFilter:
+    """Create a filter backend by name (``"exact"`` or ``"osqp"``)."""
+    if backend == "exact":
+        if options:
+            raise ValueError(f"the exact backend takes no options, got {sorted(options)}")
+        return ExactFilter()
+    if backend == "osqp":
+        return OsqpFilter(**options)
+    raise ValueError(f"unknown filter backend {backend!r}; expected 'exact' or 'osqp'")

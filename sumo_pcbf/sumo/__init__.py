@@ -1,0 +1,1 @@
+"""Everything that imports SUMO (libsumo, traci, sumolib) lives in this subpackage."""
