@@ -504,9 +504,9 @@ class StyleEstimator:
         has several partners a step): if one ``theta`` fits them (relative residual within
         ``envelope_tol``) and no buffered sample lies above it, the other samples are tried one at
         a time, newest first, and kept when the fit stays exact; samples that break it (free
-        driving, another row binding) are skipped. Fits are weighted ridge least squares by QR of the stacked ``[z / y; sqrt(ridge) I]`` (a skipped
-        sample is a zero row). On success the pair's ``R, r`` are replaced by the fit's, in units of
-        the geometric mean of its kept ``h``.
+        driving, another row binding) are skipped. Fits are weighted ridge least squares by QR of
+        the stacked ``[z / y; sqrt(ridge) I]`` (a skipped sample is a zero row). On success the
+        pair's ``R, r`` are replaced by the fit's, in units of the geometric mean of its ``h``.
         """
         cfg = self.config
         q, w = cfg.q, cfg.window
