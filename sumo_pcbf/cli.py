@@ -1,26 +1,103 @@
-"""The ``sumo-pcbf`` command line: parse, call, print. No logic lives here."""
+"""The ``sumo-pcbf`` command line: parse, call, print. No logic lives here.
+
+Exit codes: 0 success; 1 the simulation failed (outputs written so far stay on disk); 2 a bad scenario
+or bad arguments (one line on stderr, no traceback); 3 a finished run missed a ``--require``.
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 from . import __version__
+from .errors import ScenarioError, SimulationError, SumoPcbfError
+
+EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_REQUIREMENT = 0, 1, 2, 3
+
+
+def _error(message: str) -> None:
+    print(f"sumo-pcbf: error: {message}", file=sys.stderr)
 
 
 def _demo(args: argparse.Namespace) -> int:
     from .demo import run_demo
 
-    result = run_demo(dt=args.dt)
-    print("\n".join(result.lines()))
-    return 0
+    print("\n".join(run_demo(dt=args.dt).lines()))
+    return EXIT_OK
 
 
 def _network(args: argparse.Namespace) -> int:
     from .sumo.networks import network_command
 
     return network_command(args)
+
+
+def _check(args: argparse.Namespace) -> int:
+    from .scenario import load_scenario
+
+    scenario = load_scenario(args.scenario, args.set)
+    print(
+        f"{args.scenario or 'default scenario'}: ok "
+        f"({scenario.name}, controller {scenario.control.controller})"
+    )
+    return EXIT_OK
+
+
+def _summary_lines(summary: dict) -> list[str]:
+    def fmt(key: str, unit: str = "") -> str:
+        value = summary.get(key)
+        if isinstance(value, float):
+            value = f"{value:.3f}"
+        return f"  {key:<28} {value}{(' ' + unit) if unit else ''}"
+
+    return [
+        f"{summary['scenario']}: {summary['controller']}, seed {summary['seed']}, "
+        f"{summary['duration_s']:g} s at {summary['step_length_s']:g} s steps ({summary['status']})",
+        fmt("vehicles_inserted"),
+        fmt("cavs_inserted"),
+        fmt("collisions"),
+        fmt("safe_set_violations"),
+        fmt("safe_set_violations_mixed"),
+        fmt("infeasible_steps"),
+        fmt("interventions"),
+        fmt("min_pair_distance_m", "m") + f"  (R_safe {summary['r_safe_m']} m)",
+        fmt("throughput_veh_per_h", "veh/h"),
+        fmt("mean_travel_time_s", "s"),
+        fmt("mean_time_loss_s", "s"),
+        fmt("wall_time_s", "s"),
+    ]
+
+
+def _run(args: argparse.Namespace) -> int:
+    from .requirements import check_requirements, junit_xml, parse_requirement, validate_names
+    from .runner import run
+    from .scenario import load_scenario
+
+    requirements = [parse_requirement(text) for text in args.require]
+    scenario = load_scenario(args.scenario, args.set)
+    out = Path(args.out) if args.out else Path("runs") / scenario.name
+    try:
+        result = run(scenario, out_dir=out, seed=args.seed, gui=args.gui)
+    except SimulationError as exc:
+        _error(f"{exc} (outputs so far in {out})")
+        return EXIT_FAILED
+    summary = result.summary
+    print("\n".join(_summary_lines(summary)))
+    print(f"  outputs in {out}")
+    if not requirements:
+        return EXIT_OK
+    validate_names(requirements, set(summary))
+    outcomes = check_requirements(requirements, summary)
+    if args.junit:
+        Path(args.junit).write_text(
+            junit_xml(outcomes, f"sumo-pcbf.{summary['scenario']}", summary["wall_time_s"])
+        )
+    failed = [o for o in outcomes if not o.passed]
+    for o in outcomes:
+        print("  " + o.line(), file=sys.stdout if o.passed else sys.stderr)
+    return EXIT_REQUIREMENT if failed else EXIT_OK
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -31,6 +108,35 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+
+    run = commands.add_parser("run", help="run a scenario (default: the shipped on-ramp scenario)")
+    run.add_argument(
+        "scenario", nargs="?", default=None, help="scenario TOML file (default: scenarios/onramp.toml)"
+    )
+    run.add_argument("--out", metavar="DIR", help="output folder (default: runs/<scenario name>)")
+    run.add_argument("--seed", type=int, default=None, help="override simulation.seed")
+    run.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a scenario key (TOML literal)",
+    )
+    run.add_argument(
+        "--require",
+        action="append",
+        default=[],
+        metavar="EXPR",
+        help="e.g. collisions==0; exit 3 if it fails",
+    )
+    run.add_argument("--junit", metavar="FILE", help="write a JUnit XML report of the requirements")
+    run.add_argument("--gui", action="store_true", help="run in sumo-gui (through TraCI)")
+    run.set_defaults(handler=_run)
+
+    check = commands.add_parser("check", help="validate a scenario without running it")
+    check.add_argument("scenario", nargs="?", default=None)
+    check.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    check.set_defaults(handler=_check)
 
     demo = commands.add_parser("demo", help="SUMO-free demo of the filter and the estimator (car following)")
     demo.add_argument("--dt", type=float, default=0.1, help="control step [s] (default 0.1)")
@@ -47,8 +153,21 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``sumo-pcbf`` console script; returns the exit status."""
     parser = build_parser()
-    args = parser.parse_args(argv)
-    return int(args.handler(args))
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # argparse already printed its message
+        return EXIT_USAGE if exc.code not in (0, None) else EXIT_OK
+    try:
+        return int(args.handler(args))
+    except ScenarioError as exc:
+        _error(str(exc))
+        return EXIT_USAGE
+    except SimulationError as exc:
+        _error(str(exc))
+        return EXIT_FAILED
+    except SumoPcbfError as exc:
+        _error(str(exc))
+        return EXIT_USAGE
 
 
 if __name__ == "__main__":

@@ -364,6 +364,9 @@ class OsqpFilter:
         # Box-row coefficients are 1.
         a_block = data[: n_a * (r_cap + 1)].reshape(n_a, r_cap + 1)
         a_block[:, r_cap] = 1.0
+        # OSQP equilibrates the matrix it is set up with, once: set it up with unit-norm rows like
+        # the normalised ones every step writes (zeros here would leave the scaling wrong for good).
+        a_block[:, :r_cap] = 1.0 / np.sqrt(dim)
         n_con = n_rows + n_a + n_s
         A = sp.csc_matrix((data, indices, indptr), shape=(n_con, n_a + n_s))
         P = sp.csc_matrix(
@@ -468,13 +471,39 @@ class OsqpFilter:
         a_block[:, :, :r_cap] = 0.0
         a_block[veh, :, slot_k] = cn
 
+        import osqp
+
         with _quiet_stdout():
             self._solver.update(q=q, l=lo, u=u, Ax=self._data)
             res = self._solver.solve(raise_error=False)
-        import osqp
+            if res.info.status_val != osqp.SolverStatus.OSQP_SOLVED:
+                # The solver's state (warm start, adapted step size) from a very different
+                # earlier step can stall ADMM: set the problem up afresh and solve once more.
+                data = self._data.copy()
+                self._setup(n_cap, r_cap, dim)
+                self._data[:] = data
+                self._solver.update(q=q, l=lo, u=u, Ax=self._data)
+                self._solver.update_settings(max_iter=10 * self.max_iter)
+                res = self._solver.solve(raise_error=False)
+                self._solver.update_settings(max_iter=self.max_iter)
+            x = np.array(res.x, dtype=np.float64)  # a copy: a later solve may reuse the buffer
+            # Escalate when a solve used slack: the L1 penalty may have been below a multiplier
+            # (near-parallel planar rows can have large ones). A 10x penalty, warm started, up to
+            # three times; a solve that then fails to converge is dropped for the last good one.
+            # Truly infeasible rows keep their slack and are RELAXED.
+            for _ in range(3):
+                if res.info.status_val != osqp.SolverStatus.OSQP_SOLVED:
+                    break
+                if not np.any(x[n_a:][slot] > self.row_tol):
+                    break
+                q[n_a:] = rho * 10.0
+                self._solver.update(q=q)
+                again = self._solver.solve(raise_error=False)
+                if again.info.status_val != osqp.SolverStatus.OSQP_SOLVED:
+                    break
+                res, rho, x = again, rho * 10.0, np.array(again.x, dtype=np.float64)
 
         solved = res.info.status_val == osqp.SolverStatus.OSQP_SOLVED
-        x = np.asarray(res.x, dtype=np.float64)
         accel = x[: n * dim].reshape(n, dim) if solved else np.zeros((n, dim))
         accel = np.clip(np.where(np.isfinite(accel), accel, 0.0), a_min, a_max)
         if dim == 1:

@@ -124,7 +124,7 @@ def test_exact_samples_with_inactive_and_saturated_mixed_in(q, seed, inactive_sh
     informative_until_exact = None
     n_active = 0
     for kind in kinds[:300]:
-        d = max(6.0, d - rng.uniform(0.0, 1.5))
+        d = max(6.0, d - rng.uniform(0.3, 1.5))  # approaching at 3-15 m/s, 0.1 s steps
         h = d * d - R_SAFE**2
         k = kappa(alpha, h)
         y = {

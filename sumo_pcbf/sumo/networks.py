@@ -52,7 +52,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import importlib.resources
 import math
 import numbers
 import os
@@ -63,6 +62,8 @@ import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+
+from .._data import shipped_dir
 
 __all__ = [
     "ACCEL_LANE_INDEX",
@@ -504,16 +505,7 @@ def shipped_networks_dir() -> Path:
     In an installed wheel that is the package data ``sumo_pcbf/data/networks``; in a source
     checkout it is the repository's top-level ``networks/`` folder.
     """
-    packaged = importlib.resources.files("sumo_pcbf") / "data" / "networks"
-    if packaged.is_dir():
-        return Path(str(packaged))
-    checkout = _source_checkout_networks_dir()
-    if checkout is not None:
-        return checkout
-    raise FileNotFoundError(
-        "shipped networks not found: neither the package data 'sumo_pcbf/data/networks' nor a "
-        "source checkout's 'networks/' folder exists; reinstall sumo-pcbf"
-    )
+    return shipped_dir("networks")
 
 
 # --- Command line ---------------------------------------------------------------------------------

@@ -1,0 +1,375 @@
+"""The batteries-included run: scenario -> SUMO files -> libsumo loop with the controller -> outputs.
+
+:func:`run` is the Python API behind ``sumo-pcbf run``. It writes (under ``out_dir``, if given)
+
+- ``summary.json``: the run's safety, merge and throughput figures (:data:`SUMMARY_KEYS`),
+- ``trajectories.parquet``: one row per vehicle and (kept) step,
+- ``estimates.parquet``: every update of a style estimate, with the true style of controlled targets,
+- ``sumo/``: the generated SUMO inputs and SUMO's own tripinfo, summary, collision and detector outputs.
+
+Trajectories are written in row groups while the run goes, so a run that fails leaves what it had
+done on disk; its ``summary.json`` then says ``"status": "failed"`` and why.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import sys
+import tempfile
+import time
+import xml.etree.ElementTree as ET
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from . import __version__
+from .cosim import PcbfController, StepRecord
+from .errors import SimulationError
+from .scenario import Scenario, load_scenario, scenario_to_dict
+
+__all__ = ["SUMMARY_KEYS", "RunResult", "run"]
+
+SUMMARY_KEYS = (
+    "scenario",
+    "seed",
+    "step_length_s",
+    "duration_s",
+    "sumo_version",
+    "package_version",
+    "vehicles_inserted",
+    "vehicles_arrived",
+    "cavs_inserted",
+    "collisions",
+    "min_pair_distance_m",
+    "r_safe_m",
+    "safe_set_violations",
+    "safe_set_violations_mixed",
+    "infeasible_steps",
+    "interventions",
+    "throughput_veh_per_h",
+    "mean_travel_time_s",
+    "mean_time_loss_s",
+    "vehicle_steps",
+    "wall_time_s",
+    "trajectory_sha256",
+)
+
+FLUSH_ROWS = 200_000  # trajectory rows per parquet row group
+
+
+@dataclass
+class RunResult:
+    """A finished run: the summary and the tables."""
+
+    summary: dict[str, Any]
+    trajectories: pd.DataFrame | None
+    estimates: pd.DataFrame
+    out_dir: Path | None
+
+
+class _TrajectoryWriter:
+    """Collects trajectory rows and writes them to parquet in row groups as the run goes."""
+
+    def __init__(self, path: Path | None, keep: bool) -> None:
+        self.path = path
+        self.keep = keep
+        self.chunks: list[dict[str, Any]] = []
+        self.rows = 0
+        self.frames: list[pd.DataFrame] = []
+        self.writer = None
+
+    def add(self, rec: StepRecord, lane_ids: np.ndarray, lane_edge: np.ndarray) -> None:
+        if not self.keep:
+            return
+        n = len(rec.ids)
+        lane_ok = rec.lane >= 0
+        lane_idx = np.where(lane_ok, rec.lane, 0)
+        self.chunks.append(
+            {
+                "time_s": np.full(n, rec.time_s),
+                "id": np.asarray(rec.ids, dtype=object),
+                "controlled": rec.controlled,
+                "edge": np.where(lane_ok, lane_edge[lane_idx], ""),
+                "lane": np.where(lane_ok, lane_ids[lane_idx], ""),
+                "lane_pos_m": rec.lanepos,
+                "x_m": rec.front[:, 0],
+                "y_m": rec.front[:, 1],
+                "speed_mps": rec.speed,
+                "a_nominal_mps2": rec.a_nominal,
+                "a_applied_mps2": rec.a_command,
+                "status": rec.status,
+            }
+        )
+        self.rows += n
+        if self.rows >= FLUSH_ROWS:
+            self.flush()
+
+    def flush(self) -> None:
+        if not self.chunks:
+            return
+        frame = pd.DataFrame({k: np.concatenate([c[k] for c in self.chunks]) for k in self.chunks[0]})
+        frame["status"] = frame["status"].astype(np.int8)
+        self.chunks, self.rows = [], 0
+        self.frames.append(frame)
+        if self.path is not None:
+            import pyarrow as pa
+            import pyarrow.parquet as pq
+
+            table = pa.Table.from_pandas(frame, preserve_index=False)
+            if self.writer is None:
+                self.writer = pq.ParquetWriter(self.path, table.schema)
+            self.writer.write_table(table)
+
+    def close(self) -> pd.DataFrame | None:
+        self.flush()
+        if self.writer is not None:
+            self.writer.close()
+            self.writer = None
+        if not self.keep:
+            return None
+        return pd.concat(self.frames, ignore_index=True) if self.frames else pd.DataFrame()
+
+
+def _iter_xml(path: Path, tag: str):
+    if not path.exists() or path.stat().st_size == 0:
+        return
+    try:
+        for _, elem in ET.iterparse(path, events=("end",)):
+            if elem.tag == tag:
+                yield elem.attrib
+                elem.clear()
+    except ET.ParseError:  # a run that died mid-write leaves a truncated file: use what parsed
+        return
+
+
+def _throughput(path: Path, warmup_s: float, end_s: float) -> float:
+    """Vehicles per hour over the E1 loops of the throughput edge, counted after the warm-up."""
+    total = 0
+    for attrs in _iter_xml(path, "interval"):
+        if float(attrs["begin"]) >= warmup_s - 1e-9:
+            total += int(float(attrs.get("nVehContrib", 0)))
+    span = end_s - warmup_s
+    return float(total * 3600.0 / span) if span > 0 else float("nan")
+
+
+def _trip_means(path: Path, warmup_s: float) -> tuple[float, float, int]:
+    """Mean travel time and time loss [s] of the trips that departed after the warm-up."""
+    durations, losses = [], []
+    for attrs in _iter_xml(path, "tripinfo"):
+        if float(attrs["depart"]) >= warmup_s:
+            durations.append(float(attrs["duration"]))
+            losses.append(float(attrs["timeLoss"]))
+    if not durations:
+        return float("nan"), float("nan"), 0
+    return float(np.mean(durations)), float(np.mean(losses)), len(durations)
+
+
+def _json_number(x: float) -> float | None:
+    return None if x is None or not np.isfinite(x) else float(x)
+
+
+def run(
+    scenario: Scenario | str | Path | None = None,
+    out_dir: str | Path | None = None,
+    seed: int | None = None,
+    overrides: Sequence[str] = (),
+    gui: bool = False,
+    progress: bool | None = None,
+    on_step: Callable[[StepRecord], None] | None = None,
+    on_sim_step: Callable[[Any, int], None] | None = None,
+) -> RunResult:
+    """Run a scenario and return its summary and tables (see the module docstring).
+
+    ``on_step`` receives every :class:`~sumo_pcbf.cosim.StepRecord`; ``on_sim_step(sim, k)`` is called
+    with the SUMO API module after the controller wrote step ``k`` and before SUMO advances (tests use
+    it to remove or teleport vehicles mid-run). Raises :class:`~sumo_pcbf.errors.ScenarioError` for a
+    bad scenario and :class:`~sumo_pcbf.errors.SimulationError` when SUMO fails (outputs written so
+    far are kept).
+    """
+    from .sumo.demand import write_detectors, write_routes
+    from .sumo.geometry import LaneGeometry
+    from .sumo.lanegraph import build_lane_table
+    from .sumo.session import SUMO_VERSION, SumoSession, find_binary, sumo_command
+
+    if not isinstance(scenario, Scenario):
+        scenario = load_scenario(scenario, overrides)
+    elif overrides:
+        raise ValueError("overrides apply to a scenario file; pass the path instead of a Scenario")
+    sim_cfg = scenario.simulation
+    seed = int(sim_cfg.seed if seed is None else seed)
+    wall0 = time.perf_counter()
+
+    tmp = None
+    if out_dir is None:
+        tmp = tempfile.TemporaryDirectory(prefix="sumo-pcbf-")
+        base = Path(tmp.name)
+    else:
+        base = Path(out_dir)
+        base.mkdir(parents=True, exist_ok=True)
+    sumo_dir = base / "sumo"
+    sumo_dir.mkdir(exist_ok=True)
+
+    net_file = scenario.network.net_file
+    table = build_lane_table(net_file)
+    geometry = LaneGeometry.from_net(net_file, table.lane_ids)
+    if scenario.demand.route_file is not None:
+        route_files = [scenario.demand.route_file]
+    else:
+        route_files = [write_routes(scenario, sumo_dir / "demand.rou.xml")]
+    tp_lanes = [
+        lid
+        for lid in table.lane_ids
+        if not lid.startswith(":") and lid.rsplit("_", 1)[0] == scenario.network.throughput_edge
+    ]
+    if not tp_lanes:
+        raise SimulationError(
+            f"network.throughput_edge {scenario.network.throughput_edge!r} is not an edge of {net_file}"
+        )
+    detector_out = sumo_dir / "throughput.xml"
+    additional = [
+        write_detectors(
+            tp_lanes, scenario.network.throughput_pos_m, detector_out, sumo_dir / "detectors.add.xml"
+        )
+    ]
+    outputs = {
+        "tripinfo": sumo_dir / "tripinfo.xml",
+        "summary": sumo_dir / "summary.xml",
+        "collisions": sumo_dir / "collisions.xml",
+    }
+    if not scenario.output.sumo_outputs and out_dir is not None:
+        outputs = {"tripinfo": sumo_dir / "tripinfo.xml"}  # still needed for travel times
+    command = sumo_command(
+        find_binary("sumo-gui" if gui else "sumo"),
+        net_file,
+        route_files,
+        additional,
+        sim_cfg.step_length_s,
+        seed,
+        sim_cfg.time_to_teleport_s,
+        sim_cfg.duration_s,
+        outputs,
+    )
+    if gui:
+        command += ["--start", "--quit-on-end"]
+    (sumo_dir / "command.txt").write_text(
+        " ".join(Path(command[0]).name if i == 0 else a for i, a in enumerate(command)) + "\n"
+    )
+
+    session = SumoSession(command, use_traci=gui)
+    controller = PcbfController(scenario, table, geometry, seed, on_step=on_step)
+    keep_traj = scenario.output.trajectories
+    traj = _TrajectoryWriter(base / "trajectories.parquet" if out_dir is not None else None, keep_traj)
+    lane_ids = np.asarray(table.lane_ids, dtype=object)
+    digest = hashlib.sha256()
+    n_steps = round(sim_cfg.duration_s / sim_cfg.step_length_s)
+    every = scenario.output.trajectory_every
+    collisions: set[tuple[str, str]] = set()
+    junction_collisions = 0
+    inserted = arrived = teleports = 0
+    status, error = "ok", None
+    show = sys.stderr.isatty() if progress is None else progress
+    try:
+        sim = session.start()
+        from tqdm import tqdm
+
+        bar = tqdm(total=n_steps, disable=not show, unit="step", desc=scenario.name, leave=False)
+        for k in range(n_steps):
+            rec = controller.step(sim)
+            digest.update(np.float64(rec.time_s).tobytes())
+            digest.update("\x1f".join(rec.ids).encode())
+            digest.update(np.ascontiguousarray(rec.front).tobytes())
+            digest.update(rec.speed.tobytes())
+            if k % every == 0:
+                traj.add(rec, lane_ids, controller.lane_edge)
+            if on_sim_step is not None:
+                on_sim_step(sim, k)
+            sim.simulationStep()
+            inserted += sim.simulation.getDepartedNumber()
+            arrived += sim.simulation.getArrivedNumber()
+            teleports += sim.simulation.getStartingTeleportNumber()
+            if sim.simulation.getCollidingVehiclesNumber():
+                for c in sim.simulation.getCollisions():
+                    key = (c.collider, c.victim)
+                    if key not in collisions:
+                        collisions.add(key)
+                        junction_collisions += int(str(c.lane).startswith(":"))
+            bar.update(1)
+        bar.close()
+    except SimulationError:
+        status = "failed"
+        raise
+    except Exception as exc:  # SUMO raised (libsumo's TraCIException, a closed TraCI socket, ...)
+        status, error = "failed", f"{type(exc).__name__}: {exc}"
+        raise SimulationError(
+            f"simulation failed at t = {controller.step_index * sim_cfg.step_length_s:.1f} s: {exc}"
+        ) from exc
+    finally:
+        session.close()
+        trajectories = traj.close()
+        estimates = pd.DataFrame(controller.estimates_table())
+        if out_dir is not None:
+            estimates.to_parquet(base / "estimates.parquet", index=False)
+        c = controller.counters
+        travel, loss, trips = _trip_means(outputs["tripinfo"], sim_cfg.warmup_s)
+        summary: dict[str, Any] = {
+            "status": status,
+            "scenario": scenario.name,
+            "controller": scenario.control.controller,
+            "seed": seed,
+            "step_length_s": sim_cfg.step_length_s,
+            "duration_s": sim_cfg.duration_s,
+            "warmup_s": sim_cfg.warmup_s,
+            "penetration": scenario.control.penetration,
+            "sumo_version": SUMO_VERSION,
+            "package_version": __version__,
+            "vehicles_inserted": inserted,
+            "vehicles_arrived": arrived,
+            "cavs_inserted": controller.cavs_inserted,
+            "designated_inserted": controller.designated_inserted,
+            "collisions": len(collisions),
+            "junction_collisions": junction_collisions,
+            "teleports": teleports,
+            "min_pair_distance_m": _json_number(controller.min_pair_distance),
+            "min_pair_h_m2": _json_number(controller.min_pair_h),
+            "r_safe_m": scenario.control.r_safe_m,
+            "safe_set_violations": c["safe_set_violations"],
+            "safe_set_violations_mixed": c["safe_set_violations_mixed"],
+            "controlled_pair_steps": c["controlled_pair_steps"],
+            "infeasible_steps": c["relaxed_steps"] + c["fallback_steps"],
+            "relaxed_steps": c["relaxed_steps"],
+            "fallback_steps": c["fallback_steps"],
+            "interventions": c["interventions"],
+            "cav_steps": c["cav_steps"],
+            "lane_change_blocked_steps": c["lane_changes_blocked_steps"],
+            "estimator_samples": c["estimator_samples"],
+            "estimator_accepted": c["estimator_accepted"],
+            "estimates_converged": int(estimates.groupby(["observer", "target"])["converged"].last().sum())
+            if len(estimates)
+            else 0,
+            "throughput_veh_per_h": _json_number(
+                _throughput(detector_out, sim_cfg.warmup_s, sim_cfg.duration_s)
+            ),
+            "mean_travel_time_s": _json_number(travel),
+            "mean_time_loss_s": _json_number(loss),
+            "trips_after_warmup": trips,
+            "vehicle_steps": c["vehicle_steps"],
+            "wall_time_s": time.perf_counter() - wall0,
+            "trajectory_sha256": digest.hexdigest(),
+            "error": error,
+            "scenario_config": scenario_to_dict(scenario),
+        }
+        if out_dir is not None:
+            (base / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
+        if tmp is not None:
+            tmp.cleanup()
+    return RunResult(
+        summary=summary,
+        trajectories=trajectories,
+        estimates=estimates,
+        out_dir=None if out_dir is None else base,
+    )

@@ -1,0 +1,9 @@
+"""Test configuration: hypothesis runs derandomized in CI, so a CI run is reproducible."""
+
+import os
+
+from hypothesis import settings
+
+settings.register_profile("ci", derandomize=True, print_blob=True)
+settings.register_profile("dev", print_blob=True)
+settings.load_profile("ci" if os.environ.get("CI") else "dev")
