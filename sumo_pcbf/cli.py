@@ -18,7 +18,8 @@ EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_REQUIREMENT = 0, 1, 2, 3
 
 
 def _error(message: str) -> None:
-    print(f"sumo-pcbf: error: {message}", file=sys.stderr)
+    # One line, always: SUMO's own messages can carry line breaks.
+    print("sumo-pcbf: error: " + " ".join(message.split()), file=sys.stderr)
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -72,10 +73,12 @@ def _summary_lines(summary: dict) -> list[str]:
 
 def _run(args: argparse.Namespace) -> int:
     from .requirements import check_requirements, junit_xml, parse_requirement, validate_names
-    from .runner import run
+    from .runner import SUMMARY_NUMBERS, run
     from .scenario import load_scenario
 
     requirements = [parse_requirement(text) for text in args.require]
+    # Refuse a requirement on a figure the summary never has before spending a run on it.
+    validate_names(requirements, set(SUMMARY_NUMBERS))
     scenario = load_scenario(args.scenario, args.set)
     out = Path(args.out) if args.out else Path("runs") / scenario.name
     try:
@@ -88,7 +91,6 @@ def _run(args: argparse.Namespace) -> int:
     print(f"  outputs in {out}")
     if not requirements:
         return EXIT_OK
-    validate_names(requirements, set(summary))
     outcomes = check_requirements(requirements, summary)
     if args.junit:
         Path(args.junit).write_text(

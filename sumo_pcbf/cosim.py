@@ -436,6 +436,15 @@ class PcbfController:
                 else np.full(ci.size, self.nominal_fixed)
             )
             a_nom = self._nominal(ci, v_des, speed, length, pairs, lc_open)
+            # The end of a lane that must be left is a standing leader while no gap is open.
+            end = on_end_lane[ci] & ~lc_open[ci]
+            if np.any(end):
+                k = ci[end]
+                gap = self.geometry.length[lane[k]] - lanepos[k] - LANE_END_MARGIN_M
+                a_end = self.follow_gap_gain * (gap - self.standstill_gap - self.time_gap * speed[k]) - (
+                    self.follow_speed_gain * speed[k]
+                )
+                a_nom[end] = np.minimum(a_nom[end], np.clip(a_end, self.a_min, self.nominal_accel))
             problem = FilterProblem.build(
                 a_nom,
                 self.a_min,
@@ -529,7 +538,8 @@ class PcbfController:
             a_nom    = min(a_cruise, clip(a_follow, a_min, a_comf))
 
         The vehicle ahead is the same-line leader, a merge partner ahead in distance-to-merge, and
-        (while a lane change is pending) the target lane's leader. The barrier is the safety layer;
+        (while a lane change is pending) the target lane's leader; the end of a lane that must be
+        left counts as a standing leader while no gap is open. The barrier is the safety layer;
         this headway policy is what keeps traffic at realistic gaps (the barrier alone would let a
         vehicle follow at ``R_safe`` at any speed).
         """

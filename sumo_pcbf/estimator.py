@@ -228,6 +228,7 @@ class StyleEstimator:
         self._keys = np.zeros(0, dtype=np.int64)  # sorted pair keys
         self._key_slot = np.zeros(0, dtype=np.intp)  # slot of each sorted key
         self._n = 0
+        self._partners_seen = 1
         self._alloc(max(capacity, 1))
 
     # -- storage -----------------------------------------------------------------------------
@@ -357,6 +358,8 @@ class StyleEstimator:
             first_slot, first_idx = np.unique(gs[fresh], return_index=True)
             self._h_ref[first_slot] = gh[fresh][first_idx]
         order, rank, first = _group_ranks(gs)
+        # Targets met with several partners in one step need strided seeds (see _establish).
+        self._partners_seen = max(self._partners_seen, int(rank.max(initial=0)) + 1)
         self._push(gs, gh, gy, order, rank, first)
 
         est = self._established[gs]
@@ -502,9 +505,9 @@ class StyleEstimator:
         A binding row persists over consecutive steps, so the search starts from the newest
         ``q + 1`` samples (or every 2nd, 3rd, ... newest, up to ``max_partners``, when the target
         has several partners a step): if one ``theta`` fits them (relative residual within
-        ``envelope_tol``) and no buffered sample lies above it, the other samples are tried one at
-        a time, newest first, and kept when the fit stays exact; samples that break it (free
-        driving, another row binding) are skipped. Fits are weighted ridge least squares by QR of
+        ``envelope_tol``) and no buffered sample lies above it, every other buffered sample whose
+        standardised prediction error is within tolerance joins, and the joint fit is kept when it
+        stays exact; samples that break it (free driving, another row binding) stay out. Fits are weighted ridge least squares by QR of
         the stacked ``[z / y; sqrt(ridge) I]`` (a skipped sample is a zero row). On success the
         pair's ``R, r`` are replaced by the fit's, in units of the geometric mean of its ``h``.
         """
@@ -548,7 +551,7 @@ class StyleEstimator:
         # meets several partners a step (one sample each, in a fixed order) of which one binds.
         seeds = [
             offset + np.arange(q + 1) * stride
-            for stride in range(1, cfg.max_partners + 1)
+            for stride in range(1, min(cfg.max_partners, self._partners_seen) + 1)
             for offset in range(stride)
         ]
         for pos in seeds:
@@ -563,16 +566,23 @@ class StyleEstimator:
             keep[won] = seed[exact]
             fit_R[won], fit_r[won] = R[exact], r[exact]
         idx = np.flatnonzero(ok)
-        for j in range(1, w):
-            grow = idx[valid[idx, j] & ~keep[idx, j]]
-            if not grow.size:
-                continue
-            trial = keep[grow].copy()
-            trial[:, j] = True
-            exact, R, r = fit(grow, trial)
-            g = grow[exact]
-            keep[g, j] = True
-            fit_R[g], fit_r[g] = R[exact], r[exact]
+        if idx.size:
+            # Grow each seed fit in one step: every buffered sample whose standardised prediction
+            # error against the seed fit is within tolerance joins, and the joint fit is kept if
+            # it is still exact (else the seed fit stays).
+            R = fit_R[idx]
+            theta = np.linalg.solve(R, fit_r[idx][..., None])[..., 0]
+            wz = z[idx] / yn[idx, :, None]
+            e = 1.0 - np.einsum("cwq,cq->cw", wz, theta)
+            u = np.linalg.solve(np.swapaxes(R, 1, 2), np.swapaxes(wz, 1, 2))
+            std = e / np.sqrt(1.0 + np.einsum("cqw,cqw->cw", u, u))
+            trial = keep[idx] | (valid[idx] & (np.abs(std) <= cfg.envelope_tol))
+            grown = np.any(trial & ~keep[idx], axis=1)
+            if np.any(grown):
+                g = idx[grown]
+                exact, R2, r2 = fit(g, trial[grown])
+                keep[g[exact]] = trial[grown][exact]
+                fit_R[g[exact]], fit_r[g[exact]] = R2[exact], r2[exact]
         s = cand[ok]
         if s.size:
             self._R[s] = fit_R[ok]

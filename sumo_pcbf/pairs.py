@@ -36,27 +36,30 @@ index, so every result is deterministic. With ``h`` = ``horizon_m``, only pairs 
 
 Algorithm
 ---------
-The order key ``K = B[lambda] + s`` with ``B[lambda] = sum_{mu < lambda} (Lambda_mu + KEY_MARGIN_M)`` puts
-all lines one after another on a single real axis, so *one* ``argsort`` of ``K`` sorts every line at
-once, O(n log n) (when two keys are equal, a stable sort of the index-ordered input keeps the index
-order).
+The order key ``K = B[lambda] + s`` with ``B[lambda] = KEY_MARGIN_M / 2 + sum_{mu < lambda} (Lambda_mu +
+KEY_MARGIN_M)`` [m] puts all lines one after another, ``KEY_MARGIN_M`` apart, on one positive real axis,
+so a single sort orders every line at once, O(n log n). The sort is an integer sort of
+
+    c = (bits(K) with its lowest b mantissa bits cleared) | rank,      b = ceil(log2 k),
+
+where ``bits`` is the IEEE-754 pattern read as int64 (for positive floats it orders like the float)
+and ``rank`` is the vehicle's position among the k vehicles on the table (ascending vehicle index):
+one sort yields the order and breaks ties by vehicle index. Every key is thereby truncated by up to
+``2^b`` ulp (1e-8 m for 1000 vehicles on ~100 km of lines); positions closer than that count as equal.
+All gaps are differences of truncated keys, so each gap's sign agrees with the order.
 
 - LEADER/FOLLOWER on a line are neighbours in the sorted order with the same line: O(n).
-- Across a feed ``(u, d, o)``: the last vehicle on ``u`` and the first on ``d``, found by
-  ``searchsorted`` of the sorted line ids: O(F log n).
-- MERGE and LANE_CHANGE are *queries*: a key ``K~`` for the projected ego position on another line,
-  located by ``searchsorted`` in the sorted keys (a query whose key equals a vehicle's is placed by
-  vehicle index through a second search on ``rank(K) * (n + 1) + index``); the vehicles at the
-  insertion point and just before it are the nearest ahead and behind if they are on the queried
-  line: O(q log n).
+- Across a feed ``(u, d, o)``: the last vehicle on ``u`` and the first on ``d``, found by one
+  ``searchsorted`` of all line ids in the sorted line ids: O(n_lines log n + F).
+- MERGE and LANE_CHANGE are *queries* ``(K~, rank of the ego)`` for the projected ego position on
+  another line, located by ``searchsorted`` among the sorted ``c``; the vehicles at the insertion
+  point and just before it are the nearest ahead and behind if they are on the queried line:
+  O(q log n). The sorted arrays carry a sentinel at each end, so these lookups need no bounds checks.
 - The result is gathered in an ``(n, n_slots)`` matrix, one column per possible pair of each ego
   (LEADER | FOLLOWER per feeding line | MERGE ahead/behind per partner line | LANE_CHANGE ahead/behind),
   filled so that each row is already ordered by (kind, other); reading it row-major gives the output
-  order without a sort of the pairs. (Only when a line converges with several partner lines are
-  the pairs sorted at the end.)
-
-Same-line gaps are computed as ``K_j - K_i`` (``s_j - s_i`` up to one rounding of ``K``, about 1e-12 m
-on a network a few km long), which keeps each gap's sign consistent with the order.
+  order without sorting the pairs. (Only where a line converges with several partner lines are the
+  pairs sorted at the end.)
 
 Limitations: a leader is searched one feed level ahead (and a follower one level behind): enough when
 lines are longer than ``horizon_m``, true for the shipped networks (the shortest line is ~300 m long).
@@ -64,7 +67,7 @@ At a diverge (a line feeding several lines) the downstream line is ambiguous, so
 stops at the line's end, while the first vehicle on each branch still gets the last vehicle before
 the diverge as its FOLLOWER (the one place where LEADER/FOLLOWER are not mutual). The lanepos of a vehicle
 is expected within ``[0, length]`` of its lane (SUMO guarantees it); the key tolerates excursions of
-up to ``KEY_MARGIN_M / 2`` beyond a line's ends.
+up to ``KEY_MARGIN_M / 2`` beyond a line's ends (a key below 0 is refused).
 """
 
 from __future__ import annotations
@@ -142,6 +145,7 @@ class LaneTable:
     _index: dict[str, int] = field(init=False, repr=False)
     _lane_key0: FloatArray = field(init=False, repr=False)  # (L,) K at lanepos 0: B[line] + s0
     _line_key0: FloatArray = field(init=False, repr=False)  # (n_lines,) B[line]
+    _line_ids_and_end: IntArray = field(init=False, repr=False)  # (n_lines + 1,) 0, 1, ..., n_lines
     _feed_up: IntArray = field(init=False, repr=False)  # (F,)
     _feed_down: IntArray = field(init=False, repr=False)  # (F,)
     _feed_shift: FloatArray = field(init=False, repr=False)  # (F,) gap = K_down - K_up + shift
@@ -181,6 +185,7 @@ class LaneTable:
         line_key0[1:] += np.cumsum(self.line_length[:-1] + KEY_MARGIN_M)
         line_end = line_key0 + self.line_length
         set_(self, "_line_key0", line_key0)
+        set_(self, "_line_ids_and_end", np.arange(n_lines + 1))
         set_(self, "_lane_key0", line_key0[self.line] + self.s0)
 
         up = self.feeds[:, 0].astype(np.intp)
@@ -335,8 +340,13 @@ class _Step:
         self.other, self.gap, self.horizon_m = other, gap, horizon_m
 
     def put(self, ego: IntArray, slot: IntArray | int, other: IntArray, gap: FloatArray) -> None:
-        self.other[ego, slot] = other
-        self.gap[ego, slot] = gap
+        if isinstance(slot, int):  # a 1-D assignment into the column view is the fastest scatter
+            self.other[:, slot][ego] = other
+            self.gap[:, slot][ego] = gap
+        else:
+            cell = ego * self.other.shape[1] + slot
+            self.other.reshape(-1)[cell] = other
+            self.gap.reshape(-1)[cell] = gap
 
 
 def _padded_take(values: NDArray, order: IntArray, sentinel_low: float, sentinel_high: float) -> NDArray:
@@ -398,7 +408,7 @@ def conflict_pairs(
     np.bitwise_and(composite, ~index_mask, out=key_pad[1:-1].view(np.int64))
     if k and not (key_pad[1] > 0.0 and key_pad[-2] < np.inf):  # negative keys sort first, NaN last
         raise ValueError(
-            f"lanepos must be finite and above -{KEY_MARGIN_M / 2} m for every vehicle on the table"
+            f"lanepos must be finite (and not below -{KEY_MARGIN_M / 2} m) for every vehicle on the table"
         )
     n_slots = table._slot_kind.size
     other = np.empty((n, n_slots), dtype=np.intp)
@@ -440,10 +450,10 @@ def _same_line(step: _Step) -> None:
 def _across_feeds(table: LaneTable, step: _Step) -> None:
     """LEADER of the last vehicle on each upstream line, FOLLOWER of the first on each downstream one."""
     up, down = table._feed_up, table._feed_down
-    line_first = np.searchsorted(step.line_sorted, down, side="left")
-    line_end = np.searchsorted(step.line_sorted, up, side="right")
-    last_up = line_end  # padded positions; an empty line points at a neighbour or a sentinel
-    first_down = line_first + 1
+    # Sorted position where each line starts; line l ends where line l + 1 starts.
+    line_start = np.searchsorted(step.line_sorted, table._line_ids_and_end)
+    last_up = line_start[up + 1]  # padded positions; an empty line points at a neighbour or a sentinel
+    first_down = line_start[down] + 1
     feed_gap = step.key_pad[first_down] - step.key_pad[last_up] + table._feed_shift
     near = (step.line_pad[last_up] == up) & (step.line_pad[first_down] == down)
     near &= np.abs(feed_gap) <= step.horizon_m

@@ -32,7 +32,7 @@ from .cosim import PcbfController, StepRecord
 from .errors import SimulationError
 from .scenario import Scenario, load_scenario, scenario_to_dict
 
-__all__ = ["SUMMARY_KEYS", "RunResult", "run"]
+__all__ = ["SUMMARY_KEYS", "SUMMARY_NUMBERS", "RunResult", "run"]
 
 SUMMARY_KEYS = (
     "scenario",
@@ -58,6 +58,30 @@ SUMMARY_KEYS = (
     "wall_time_s",
     "trajectory_sha256",
 )
+
+SUMMARY_NUMBERS = (
+    *(
+        k
+        for k in SUMMARY_KEYS
+        if k not in ("scenario", "sumo_version", "package_version", "trajectory_sha256")
+    ),
+    "warmup_s",
+    "penetration",
+    "designated_inserted",
+    "junction_collisions",
+    "teleports",
+    "min_pair_h_m2",
+    "controlled_pair_steps",
+    "relaxed_steps",
+    "fallback_steps",
+    "cav_steps",
+    "lane_change_blocked_steps",
+    "estimator_samples",
+    "estimator_accepted",
+    "estimates_converged",
+    "trips_after_warmup",
+)
+"""Numeric figures of ``summary.json`` (what ``--require`` may name)."""
 
 FLUSH_ROWS = 200_000  # trajectory rows per parquet row group
 
@@ -300,8 +324,8 @@ def run(
                         junction_collisions += int(str(c.lane).startswith(":"))
             bar.update(1)
         bar.close()
-    except SimulationError:
-        status = "failed"
+    except SimulationError as exc:
+        status, error = "failed", str(exc)
         raise
     except Exception as exc:  # SUMO raised (libsumo's TraCIException, a closed TraCI socket, ...)
         status, error = "failed", f"{type(exc).__name__}: {exc}"

@@ -145,3 +145,30 @@ def test_step_listener_in_a_plain_traci_loop(tmp_path):
     assert listener.records == 600
     assert inv.cav_steps > 200 and inv.checked_accel > 200
     assert collisions == 0
+
+
+def test_estimates_of_controlled_targets_recover_their_true_style():
+    """In SUMO, an observer's converged estimate of a controlled target is that target's alpha."""
+    from sumo_pcbf.pcbf import kappa
+
+    result = run(None, overrides=["output.trajectories=false"])
+    est = result.estimates
+    assert len(est) and result.trajectories is None
+    done = est[est.converged & est.target_controlled]
+    assert len(done.groupby(["observer", "target"])) >= 3
+    q_hat = [c for c in est.columns if c.startswith("alpha_")]
+    q_true = [c for c in est.columns if c.startswith("true_alpha_")]
+    for h in (50.0, 500.0):
+        k_hat = kappa(done[q_hat].to_numpy(), h)
+        k_true = kappa(done[q_true].to_numpy(), h)
+        np.testing.assert_allclose(k_hat, k_true, rtol=1e-6)
+
+
+def test_trajectories_can_be_thinned(tmp_path):
+    short = ["simulation.duration_s=20", "simulation.warmup_s=5"]
+    every = run(None, overrides=[*short, "output.trajectory_every=10"]).trajectories
+    full = run(None, overrides=short).trajectories
+    assert set(np.round(every.time_s.unique(), 6)) <= set(np.round(full.time_s.unique(), 6))
+    # Every 10th step of 0.1 s: whole seconds only, about a tenth of the rows.
+    np.testing.assert_allclose(every.time_s, np.round(every.time_s), atol=1e-9)
+    assert 0.08 * len(full) < len(every) < 0.12 * len(full)

@@ -20,7 +20,8 @@ so ``s = s0[lane] + lanepos`` grows continuously, junctions included. A lane tha
 starts a new line, and each of its predecessors ``p`` gives a feed row ``(line[p], line[l], Lambda[line[p]])``
 (``p`` is always the last lane of its line: either it has several successors or ``l`` has several
 predecessors). Lines feeding the same line pairwise form merges. A pure cycle (a ring road without
-any start) is cut at its lane with the smallest id.
+any start) is cut at its lane with the smallest id; neither there nor where a ring line runs back into
+its own start is there a feed, so pairs are not found across that seam.
 
 Lane changes
 ------------
@@ -36,6 +37,7 @@ from __future__ import annotations
 import heapq
 import os
 from collections import defaultdict
+from collections.abc import Callable
 from itertools import combinations
 
 import numpy as np
@@ -81,7 +83,11 @@ def build_lane_table(net_file: str | os.PathLike[str]) -> LaneTable:
     upstream_heads: dict[str, set[str]] = {}  # head lane -> heads of the lines feeding its line
     head_of_lane = {lane_id: chain[0] for chain in chains for lane_id in chain}
     for chain in chains:
-        upstream_heads[chain[0]] = {head_of_lane[p] for p in predecessors[chain[0]]}
+        head = chain[0]
+        # A head that continues its predecessor is where a ring was cut; a ring line that feeds its
+        # own start (a ring with an on-ramp) gets no feed either: a line cannot feed itself.
+        ups = set() if continues(head) else {head_of_lane[p] for p in predecessors[head]}
+        upstream_heads[head] = ups - {head}
     ordered_heads = _topological(upstream_heads)
 
     line_of_head = {head: k for k, head in enumerate(ordered_heads)}
@@ -127,7 +133,9 @@ def build_lane_table(net_file: str | os.PathLike[str]) -> LaneTable:
     )
 
 
-def _chains(lane_ids: list[str], successors: dict[str, list[str]], continues) -> list[list[str]]:
+def _chains(
+    lane_ids: list[str], successors: dict[str, list[str]], continues: Callable[[str], bool]
+) -> list[list[str]]:
     """Maximal chains of continuing lanes; ``lane_ids`` sorted, so cycles are cut deterministically."""
     chains, assigned = [], set()
 

@@ -1,0 +1,123 @@
+"""The command line: exit codes, one-line errors without tracebacks, requirements, JUnit."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import pytest
+
+from sumo_pcbf.cli import main
+
+REPO = Path(__file__).resolve().parents[1]
+DEFAULT = (REPO / "scenarios" / "onramp.toml").read_text()
+NET = (REPO / "networks" / "onramp_2lane.net.xml").as_posix()
+SHORT = ["--set", "simulation.duration_s=20", "--set", "simulation.warmup_s=5"]
+
+
+def scenario_file(tmp_path: Path, old: str = "", new: str = "", name: str = "s.toml") -> Path:
+    text = DEFAULT.replace('net_file = "../networks/onramp_2lane.net.xml"', f'net_file = "{NET}"')
+    if old:
+        assert old in text, old
+        text = text.replace(old, new, 1)
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def one_line_error(capsys) -> str:
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert len(lines) == 1, err
+    return lines[0]
+
+
+def test_check_accepts_the_shipped_scenarios(capsys):
+    assert main(["check"]) == 0
+    assert main(["check", str(REPO / "scenarios" / "merge_1lane.toml")]) == 0
+    assert "ok" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "key", "words"),
+    [
+        ("penetration = 0.5", "penetraton = 0.5", "control.penetraton", "did you mean 'penetration'"),
+        ("penetration = 0.5", "penetration = 1.5", "control.penetration", "[0, 1]"),
+        ("step_length_s = 0.1", "step_length_s = 0.0", "simulation.step_length_s", ""),
+        ("alpha = [0.2]", "alpha = [-0.1]", "control.styles[0].alpha", "negative"),
+        (
+            'net_file = "' + NET + '"',
+            'net_file = "missing.net.xml"',
+            "network.net_file",
+            "not found",
+        ),
+    ],
+)
+def test_bad_scenario_exits_2_with_one_line_naming_file_and_key(tmp_path, capsys, old, new, key, words):
+    path = scenario_file(tmp_path)
+    text = path.read_text()
+    assert old in text
+    path.write_text(text.replace(old, new, 1))
+    for command in (["check", str(path)], ["run", str(path), "--out", str(tmp_path / "out")]):
+        assert main(command) == 2
+        line = one_line_error(capsys)
+        assert str(path.name) in line and key in line and words in line
+    assert not (tmp_path / "out").exists()  # nothing ran
+
+
+def test_missing_route_file_exits_2(tmp_path, capsys):
+    path = scenario_file(tmp_path)
+    text = re.sub(r"\[\[demand\.flows\]\].*?(?=\n\[(?!\[demand\.flows))", "", path.read_text(), flags=re.S)
+    text = text.replace("[demand]", '[demand]\nroute_file = "nowhere.rou.xml"', 1)
+    path.write_text(text)
+    assert main(["check", str(path)]) == 2
+    line = one_line_error(capsys)
+    assert "demand.route_file" in line and "not found" in line
+
+
+def test_bad_set_and_bad_require_exit_2(tmp_path, capsys):
+    assert main(["run", "--set", "control.penetraton=0.5"]) == 2
+    assert "did you mean 'penetration'" in one_line_error(capsys)
+    assert main(["run", "--set", "no-equals-sign"]) == 2
+    one_line_error(capsys)
+    assert main(["run", "--require", "collisions=0"]) == 2
+    assert "NAME OP NUMBER" in one_line_error(capsys)
+    assert main(["run", "--require", "colisions==0"]) == 2
+    assert "did you mean 'collisions'" in one_line_error(capsys)
+    assert main(["run", "--bogus-flag"]) == 2
+
+
+@pytest.mark.sumo
+def test_run_with_requirements_and_junit(tmp_path, capsys):
+    out, junit = tmp_path / "run", tmp_path / "report.xml"
+    rc = main(["run", "--out", str(out), "--seed", "5", *SHORT, "--require", "collisions==0",
+               "--require", "throughput_veh_per_h>=1e9", "--junit", str(junit)])  # fmt: skip
+    assert rc == 3
+    captured = capsys.readouterr()
+    assert "FAIL throughput_veh_per_h>=1e9" in captured.err
+    assert "ok   collisions==0" in captured.out
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["seed"] == 5 and summary["duration_s"] == 20
+    report = junit.read_text()
+    assert 'tests="2" failures="1"' in report and "<failure" in report
+    assert main(["run", "--out", str(out), *SHORT, "--require", "collisions==0"]) == 0
+
+
+@pytest.mark.sumo
+def test_simulation_failure_exits_1_and_keeps_outputs(tmp_path, capsys):
+    routes = tmp_path / "broken.rou.xml"
+    routes.write_text(
+        '<routes><vehicle id="v" depart="0"><route edges="main_in no_such_edge"/></vehicle></routes>\n'
+    )
+    path = scenario_file(tmp_path)
+    text = re.sub(r"\[\[demand\.flows\]\].*?(?=\n\[(?!\[demand\.flows))", "", path.read_text(), flags=re.S)
+    path.write_text(text.replace("[demand]", f'[demand]\nroute_file = "{routes.as_posix()}"', 1))
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out), *SHORT]) == 1
+    line = one_line_error(capsys)
+    assert "simulation failed" in line or "SUMO did not start" in line
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "failed" and summary["error"]
+    assert (out / "sumo" / "demand.rou.xml").exists() is False and (out / "sumo" / "command.txt").exists()
