@@ -507,9 +507,10 @@ class StyleEstimator:
         has several partners a step): if one ``theta`` fits them (relative residual within
         ``envelope_tol``) and no buffered sample lies above it, every other buffered sample whose
         standardised prediction error is within tolerance joins, and the joint fit is kept when it
-        stays exact; samples that break it (free driving, another row binding) stay out. Fits are weighted ridge least squares by QR of
-        the stacked ``[z / y; sqrt(ridge) I]`` (a skipped sample is a zero row). On success the
-        pair's ``R, r`` are replaced by the fit's, in units of the geometric mean of its ``h``.
+        stays exact; samples that break it (free driving, another row binding) stay out. Fits are
+        weighted ridge least squares by QR of the stacked ``[z / y; sqrt(ridge) I]`` (a skipped
+        sample is a zero row). On success the pair's ``R, r`` are replaced by the fit's, in units
+        of the geometric mean of its ``h``.
         """
         cfg = self.config
         q, w = cfg.q, cfg.window
