@@ -179,6 +179,10 @@ class PcbfController:
         q_est = scenario.estimator.q
         self.q = max(max(len(a) for a in alphas), q_est)
         self.style_names = names
+        # Vehicles pinned to a style (scripted experiments); the classic CBF has one style only.
+        self.vehicle_styles = {
+            vid: (names.index(style) if style in names else 0) for vid, style in ctrl.vehicle_styles.items()
+        }
         self.style_alpha = pad_alphas(alphas, q=self.q)
         self.style_cdf = np.cumsum(probs) / np.sum(probs)
         self.table_rule = None
@@ -213,6 +217,7 @@ class PcbfController:
         self.standstill_gap = float(nom.standstill_gap_m)
         self.follow_gap_gain = float(nom.gap_gain_per_s2)
         self.follow_speed_gain = float(nom.speed_gain_per_s)
+        self.keep_headway = bool(nom.keep_headway)
         self.vtype_limits = {
             name: (float(vt.accel_mps2), float(vt.decel_mps2)) for name, vt in scenario.demand.vtypes.items()
         }
@@ -264,11 +269,14 @@ class PcbfController:
             pen = self.scenario.control.penetration
             for _, u, vid in new:
                 a, b = assignment(self.seed, vid)
-                reg.designated[u] = a < pen
+                pinned = self.vehicle_styles.get(vid)
+                reg.designated[u] = a < pen or pinned is not None
                 reg.controlled[u] = reg.designated[u] and self.takeover
-                reg.style[u] = int(
-                    np.searchsorted(self.style_cdf, b, side="right").clip(0, len(self.style_cdf) - 1)
-                )
+                if pinned is not None:
+                    reg.style[u] = pinned
+                else:
+                    drawn = np.searchsorted(self.style_cdf, b, side="right")
+                    reg.style[u] = int(min(drawn, len(self.style_cdf) - 1))
                 reg.length[u] = V.getLength(vid)
                 reg.speed_factor[u] = V.getSpeedFactor(vid)
                 accel, decel = self.vtype_limits.get(V.getTypeID(vid), (V.getAccel(vid), V.getDecel(vid)))
@@ -437,7 +445,7 @@ class PcbfController:
             )
             a_nom = self._nominal(ci, v_des, speed, length, pairs, lc_open)
             # The end of a lane that must be left is a standing leader while no gap is open.
-            end = on_end_lane[ci] & ~lc_open[ci]
+            end = on_end_lane[ci] & ~lc_open[ci] & self.keep_headway
             if np.any(end):
                 k = ci[end]
                 gap = self.geometry.length[lane[k]] - lanepos[k] - LANE_END_MARGIN_M
@@ -544,6 +552,8 @@ class PcbfController:
         vehicle follow at ``R_safe`` at any speed).
         """
         a_cruise = np.clip(self.nominal_gain * (v_des - speed[ci]), -self.nominal_decel, self.nominal_accel)
+        if not self.keep_headway:
+            return a_cruise
         ahead = (pairs.gap_m > 0) & (
             (pairs.kind == PairKind.LEADER)
             | (pairs.kind == PairKind.MERGE)

@@ -44,7 +44,7 @@ import re
 import tomllib
 import xml.etree.ElementTree as ET
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -216,6 +216,8 @@ class ControlConfig:
         backend: Safety filter backend, ``"exact"`` (closed form) or ``"osqp"``.
         cbf_gamma: ``gamma`` of the classic CBF filter [1/s] (controller ``"cbf"``).
         styles: The P-CBF styles (probabilities sum to 1).
+        vehicle_styles: Vehicle id -> style name: these vehicles are controlled with that style,
+            whatever the penetration draw (scripted experiments such as the paper's).
     """
 
     controller: str
@@ -227,6 +229,7 @@ class ControlConfig:
     backend: str
     cbf_gamma: float
     styles: tuple[StyleConfig, ...]
+    vehicle_styles: dict[str, str] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -246,6 +249,7 @@ class NominalConfig:
         standstill_gap_m: Desired bumper gap s0 at standstill [m].
         gap_gain_per_s2: Gap-error gain k_s [1/s^2].
         speed_gain_per_s: Speed-difference gain k_v [1/s].
+        keep_headway: Whether the following term is used (false: pure cruise, as in the paper).
     """
 
     desired_speed: str | float
@@ -256,6 +260,7 @@ class NominalConfig:
     standstill_gap_m: float = 2.5
     gap_gain_per_s2: float = 0.25
     speed_gain_per_s: float = 0.8
+    keep_headway: bool = True
 
 
 @dataclass(frozen=True)
@@ -684,6 +689,7 @@ _SCHEMA = _Table(
                 "backend": _Key(_string(choices=BACKENDS), "exact"),
                 "cbf_gamma": _positive(0.5),
                 "styles": _ArrayOf(_STYLE),
+                "vehicle_styles": _MapOf(_Key(_string(nonempty=True)), what="vehicle"),
             }
         ),
         "nominal": _Table(
@@ -696,6 +702,7 @@ _SCHEMA = _Table(
                 "standstill_gap_m": _Key(_number(ge=0.0), 2.5),
                 "gap_gain_per_s2": _positive(0.25),
                 "speed_gain_per_s": _Key(_number(ge=0.0), 0.8),
+                "keep_headway": _Key(_boolean, True),
             }
         ),
         "estimator": _Table(
@@ -1146,6 +1153,13 @@ def _build(raw: Mapping[str, Any], ctx: _Context) -> Scenario:
                     f"{what} {name!r} is not a style name{_suggest(name, names)}; "
                     f"styles are: {_names(names)}",
                 )
+
+    for vehicle, style in control.vehicle_styles.items():
+        if style not in names:
+            raise fail(
+                _join("control.vehicle_styles", vehicle),
+                f"{style!r} is not a style name{_suggest(style, names)}; styles are: {_names(names)}",
+            )
 
     output = OutputConfig(**v["output"])
 

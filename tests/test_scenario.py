@@ -99,8 +99,8 @@ def test_default_scenario_loads_without_a_path() -> None:
     control = scenario.control
     assert (control.controller, control.penetration) == ("pcbf-adaptive", 0.5)
     assert [(s.name, s.alpha, s.probability) for s in control.styles] == [
-        ("conservative", (0.1,), 0.5),
-        ("aggressive", (0.5, 1e-6), 0.5),
+        ("conservative", (0.2,), 0.5),
+        ("aggressive", (0.6, 1e-8), 0.5),
     ]
     assert scenario.estimator.enabled
 
@@ -592,7 +592,7 @@ def test_overrides_set_nested_keys_and_array_entries(tmp_path: Path) -> None:
     assert scenario.control.penetration == 0.9
     assert scenario.control.controller == "pcbf"
     assert scenario.control.styles[0].alpha == (0.2,)
-    assert scenario.control.styles[1].alpha == (0.5, 1e-6)
+    assert scenario.control.styles[1].alpha == (0.6, 1e-8)
     assert [flow.vehs_per_hour for flow in scenario.demand.flows] == [2400.0, 600.0]
     assert scenario.demand.vtypes["car"].sigma == 0.0
     assert scenario.adaptive.response == {"aggressive": "conservative"}
@@ -694,7 +694,7 @@ def test_scenario_to_dict_is_json_and_round_trips() -> None:
     assert json.loads(json.dumps(plain)) == plain
     assert plain["source"] == str(INSTALLED_DEFAULT)
     assert plain["network"]["net_file"] == str(INSTALLED_ONRAMP_NET)
-    assert plain["control"]["styles"][1]["alpha"] == [0.5, 1e-6]
+    assert plain["control"]["styles"][1]["alpha"] == [0.6, 1e-8]
     assert plain["demand"]["route_file"] is None
     del plain["source"]
     again = scenario_from_dict(plain)

@@ -1,0 +1,486 @@
+"""Benchmark of the co-simulation: wall time per SUMO step with the P-CBF controller vs plain SUMO.
+
+Run: ``python benchmarks/bench_cosim.py [--sizes 100 500 1000] [--steps 300] [--no-profile]``
+(from a source checkout; ``PYTHONPATH=.`` is not needed, the script finds the package itself).
+
+What runs. For each size N the script builds a 4-lane version of the shipped ``onramp_2lane`` network
+(1 km upstream of the 250 m acceleration lane, a long downstream section) in a temporary folder and
+drives the default scenario (``scenarios/onramp.toml``) on it with 6000 veh/h on the main road and
+400 veh/h on the ramp, seed 42, 0.1 s steps. Each measurement runs in its own subprocess (libsumo
+allows one simulation per process):
+
+- ``plain``: the exact SUMO command of :func:`sumo_pcbf.runner.run` (same net, routes, detectors,
+  outputs, seed) through libsumo, with nothing but ``simulationStep()`` and ``vehicle.getIDCount()``
+  in the loop;
+- ``pcbf``: :func:`sumo_pcbf.runner.run` with 100 % controlled vehicles
+  (``control.penetration=1.0``), controller ``pcbf-adaptive``, estimator on, no trajectories;
+- ``pcbf-noest``: the same with ``estimator.enabled=false`` (``--variants`` also offers
+  ``bookkeeping``: controller ``sumo``, i.e. the runner's per-step bookkeeping without a takeover).
+
+What is timed. The wall time of every step (one ``on_sim_step`` callback to the next; for ``pcbf``
+that is the controller step, the runner's bookkeeping and ``simulationStep``) over a window of
+``--steps`` steps, after a warm-up that is not timed. The window's vehicle counts are printed for
+every run: the ratio compares like with like only if they agree.
+
+- ``--window fill`` (default): the window is centred on the time at which the inflow has put N
+  vehicles on the road, and the downstream section is long enough (at 48 m/s) that no vehicle has
+  reached its end by the end of the window. The count is then the number inserted, so it is the
+  same with and without the controller (controlled vehicles drive slower than SUMO's drivers, so a
+  plateau holds more of them); the merge area upstream is in steady operation by then. The count
+  rises by ~1.8 veh/s through the window (about +-27 around N for 300 steps).
+- ``--window plateau``: the network is sized so that plain SUMO plateaus at about N vehicles
+  (assuming 30.5 m/s, what SUMO's drivers average on this road), and the window starts after 1.3
+  travel times. The controlled run holds more vehicles then: compare the per-vehicle columns.
+
+Output: one table row per size with the mean vehicle count of each run, the mean ms per step
+(``ms/step``), the ratio controlled / plain, and the time per vehicle-step in microseconds. With the
+profile on (the default), the controlled run of the largest size is profiled with cProfile for
+``--profile-steps`` further steps after its timed window (so the timing itself is not inflated), and
+the breakdown (inclusive ms per step of the controller's parts, libsumo calls by caller, the top 15
+functions by own time) goes to stderr. Profiled times carry cProfile's overhead; read them as shares.
+
+The machine this was written on has 2 noisy cores: the runs of one size go back to back, and only
+ratios from one invocation are meaningful; compare figures across invocations with care. At the
+default sizes a full run takes about 2-4 minutes (the warm-up of the 1000-vehicle controlled run,
+~5600 controlled steps, dominates).
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import math
+import os
+import platform
+import pstats
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+
+STEP_S = 0.1
+SEED = 42
+MAIN_LANES = 4
+UPSTREAM_M = 1000.0
+MAIN_VPH = 6000.0
+RAMP_VPH = 400.0
+# Upper bound of any vehicle's speed (the vtype's maxSpeed is 44 m/s), for sizing the fill network.
+V_BOUND_MPS = 48.0
+# Mean speed of SUMO's drivers on this road at this demand, for sizing the plateau network.
+V_PLAIN_MPS = 30.5
+PLATEAU_WARMUP_TRAVEL_TIMES = 1.3
+
+VARIANTS = {
+    "pcbf": ["control.penetration=1.0", 'control.controller="pcbf-adaptive"', "estimator.enabled=true"],
+    "pcbf-noest": ["control.penetration=1.0", 'control.controller="pcbf-adaptive"', "estimator.enabled=false"],
+    "bookkeeping": ["control.penetration=1.0", 'control.controller="sumo"'],
+}
+
+
+def _import_package() -> None:
+    """Make ``sumo_pcbf`` importable when the script runs from a checkout without PYTHONPATH."""
+    try:
+        import sumo_pcbf  # noqa: F401
+    except ImportError:
+        sys.path.insert(0, str(REPO))
+
+
+# --- the layout of one size -----------------------------------------------------------------------
+def plan(n_target: int, steps: int, extra_steps: int, window: str) -> dict:
+    """Network length and window start for about ``n_target`` vehicles in the window."""
+    from sumo_pcbf.sumo.networks import SHIPPED
+
+    base = SHIPPED["onramp_2lane"]
+    inflow = (MAIN_VPH + RAMP_VPH) / 3600.0  # veh/s
+    if window == "fill":
+        t_centre = n_target / inflow
+        k0 = max(1, round(t_centre / STEP_S - steps / 2))
+        t_end = (k0 + steps + extra_steps + 1) * STEP_S
+        total_m = V_BOUND_MPS * t_end + 200.0
+    else:
+        total_m = n_target / inflow * V_PLAIN_MPS
+        k0 = round(PLATEAU_WARMUP_TRAVEL_TIMES * total_m / V_PLAIN_MPS / STEP_S)
+    downstream = max(base.main_downstream_length_m, total_m - UPSTREAM_M - base.accel_lane_length_m)
+    spec = base.replace(
+        name=f"bench_{n_target}",
+        main_lanes=MAIN_LANES,
+        main_upstream_length_m=UPSTREAM_M,
+        main_downstream_length_m=math.ceil(downstream),
+    )
+    return {"spec": spec, "k0": k0, "n_steps": k0 + steps + extra_steps + 1}
+
+
+def base_overrides(net_file: Path, n_steps: int, k0: int) -> list[str]:
+    return [
+        f"network.net_file={json.dumps(str(net_file))}",
+        f"simulation.step_length_s={STEP_S!r}",
+        f"simulation.seed={SEED}",
+        f"simulation.duration_s={n_steps * STEP_S!r}",
+        f"simulation.warmup_s={k0 * STEP_S!r}",
+        f"demand.flows.0.vehs_per_hour={MAIN_VPH!r}",
+        f"demand.flows.1.vehs_per_hour={RAMP_VPH!r}",
+        "output.trajectories=false",
+    ]
+
+
+# --- workers (one simulation per process) -------------------------------------------------------
+class _Window:
+    """Per-step timestamps and vehicle counts over steps k0 .. k0 + steps (inclusive)."""
+
+    def __init__(self, k0: int, steps: int) -> None:
+        self.k0, self.steps = k0, steps
+        self.t = np.full(steps + 1, np.nan)
+        self.n = np.zeros(steps + 1, dtype=np.int64)
+        self.t_start = time.perf_counter()
+
+    def record(self, k: int, count_fn) -> None:
+        i = k - self.k0
+        if 0 <= i <= self.steps:
+            self.t[i] = time.perf_counter()
+            self.n[i] = count_fn()
+
+    def result(self) -> dict:
+        dt_ms = np.diff(self.t) * 1e3
+        n = self.n[:-1]
+        return {
+            "ms_mean": float(np.mean(dt_ms)),
+            "ms_median": float(np.median(dt_ms)),
+            "ms_p95": float(np.percentile(dt_ms, 95)),
+            "n_mean": float(np.mean(n)),
+            "n_min": int(n.min()),
+            "n_max": int(n.max()),
+            "us_per_veh_step": float(np.sum(dt_ms) * 1e3 / max(1, int(np.sum(n)))),
+            "warmup_wall_s": float(self.t[0] - self.t_start),
+        }
+
+
+def worker_plain(job: dict) -> dict:
+    """Plain SUMO: the runner's command, only simulationStep and a vehicle count per step."""
+    from sumo_pcbf.scenario import load_scenario
+    from sumo_pcbf.sumo.demand import write_detectors, write_routes
+    from sumo_pcbf.sumo.lanegraph import build_lane_table
+    from sumo_pcbf.sumo.session import SumoSession, find_binary, sumo_command
+
+    scenario = load_scenario(None, job["overrides"])
+    sim_cfg = scenario.simulation
+    with tempfile.TemporaryDirectory(prefix="bench-plain-") as tmp:
+        sumo_dir = Path(tmp)
+        table = build_lane_table(scenario.network.net_file)
+        routes = write_routes(scenario, sumo_dir / "demand.rou.xml")
+        tp_lanes = [
+            lid
+            for lid in table.lane_ids
+            if not lid.startswith(":") and lid.rsplit("_", 1)[0] == scenario.network.throughput_edge
+        ]
+        detectors = write_detectors(
+            tp_lanes,
+            scenario.network.throughput_pos_m,
+            sumo_dir / "throughput.xml",
+            sumo_dir / "detectors.add.xml",
+        )
+        outputs = {
+            "tripinfo": sumo_dir / "tripinfo.xml",
+            "summary": sumo_dir / "summary.xml",
+            "collisions": sumo_dir / "collisions.xml",
+        }
+        command = sumo_command(
+            find_binary("sumo"),
+            scenario.network.net_file,
+            [routes],
+            [detectors],
+            sim_cfg.step_length_s,
+            SEED,
+            sim_cfg.time_to_teleport_s,
+            sim_cfg.duration_s,
+            outputs,
+        )
+        session = SumoSession(command)
+        sim = session.start()
+        try:
+            window = _Window(job["k0"], job["steps"])
+            count = sim.vehicle.getIDCount
+            step = sim.simulationStep
+            for k in range(job["n_steps"]):
+                window.record(k, count)
+                step()
+                count()
+        finally:
+            session.close()
+    return window.result()
+
+
+def worker_controlled(job: dict) -> dict:
+    """``sumo_pcbf.runner.run`` with the variant's overrides; optionally profile after the window."""
+    import cProfile
+
+    from sumo_pcbf.runner import run
+
+    window = _Window(job["k0"], job["steps"])
+    profile_steps = job.get("profile_steps", 0)
+    p_start, p_stop = job["k0"] + job["steps"], job["k0"] + job["steps"] + profile_steps
+    profiler = cProfile.Profile() if profile_steps else None
+    prof_t: list[float] = []
+
+    def on_sim_step(sim, k: int) -> None:
+        window.record(k, sim.vehicle.getIDCount)
+        if profiler is not None:
+            if k == p_start:
+                prof_t.append(time.perf_counter())
+                profiler.enable()
+            elif k == p_stop:
+                profiler.disable()
+                prof_t.append(time.perf_counter())
+
+    result = run(None, seed=SEED, overrides=job["overrides"], on_sim_step=on_sim_step, progress=False)
+    out = window.result()
+    s = result.summary
+    out["summary"] = {
+        key: s.get(key)
+        for key in ("vehicles_inserted", "collisions", "teleports", "infeasible_steps", "safe_set_violations")
+    }
+    if profiler is not None and len(prof_t) == 2:
+        out["profile"] = profile_report(profiler, profile_steps, (prof_t[1] - prof_t[0]) * 1e3 / profile_steps)
+    return out
+
+
+# --- profile report --------------------------------------------------------------------------------
+def _label(key: tuple) -> str:
+    file, line, name = key
+    if file == "~":
+        return name
+    return f"{Path(file).name}:{name}"
+
+
+def profile_report(profiler, steps: int, wall_ms: float) -> str:
+    """Inclusive ms per step of the controller's parts, libsumo by caller, top 15 by own time."""
+    stats = pstats.Stats(profiler)
+    raw = stats.stats  # {key: (cc, nc, tottime, cumtime, callers)}
+    per = 1e3 / steps
+
+    def find(file_end: str, name: str) -> tuple | None:
+        hits = [k for k in raw if k[0].replace("\\", "/").endswith(file_end) and k[2] == name]
+        return max(hits, key=lambda k: raw[k][3]) if hits else None
+
+    def children(parent: tuple) -> list[tuple[float, tuple]]:
+        out = []
+        for key, (_cc, _nc, _tt, _ct, callers) in raw.items():
+            if parent in callers:
+                out.append((callers[parent][3] * per, key))
+        return sorted(out, reverse=True)
+
+    lines = [
+        f"cProfile of the pcbf run over {steps} steps after the timed window",
+        f"  wall time per step under the profiler: {wall_ms:.2f} ms (cProfile overhead included)",
+        "",
+        "inclusive ms per step (children of a function are called from it):",
+    ]
+    own_pkg = f"{os.sep}sumo_pcbf{os.sep}"
+
+    def tree(key: tuple | None, depth: int, min_ms: float) -> None:
+        if key is None:
+            return
+        for ms, child in children(key):
+            if ms < min_ms:
+                break
+            lines.append(f"  {'    ' * depth}{ms:8.3f}  {_label(child)}")
+            if depth < 2 and own_pkg in child[0] and "libsumo" not in child[0]:
+                tree(child, depth + 1, max(min_ms, 0.02 * wall_ms))
+
+    step = find("sumo_pcbf/cosim.py", "step")
+    sim_step = find("libsumo/__init__.py", "simulationStep")
+    if sim_step is not None:
+        lines.append(f"  {raw[sim_step][3] * per:8.3f}  libsumo simulationStep (SUMO itself)")
+    if step is not None:
+        lines.append(f"  {raw[step][3] * per:8.3f}  PcbfController.step (own time {raw[step][2] * per:.3f})")
+        tree(step, 1, 0.01 * wall_ms)
+
+    # libsumo calls other than simulationStep, by the file that called them.
+    by_caller: dict[str, float] = {}
+    calls: dict[str, int] = {}
+    for key, (_cc, _nc, _tt, _ct, callers) in raw.items():
+        if "libsumo" not in key[0] or key == sim_step:
+            continue
+        for caller, (_c, nc, _t, ct) in callers.items():
+            if "libsumo" in caller[0]:
+                continue
+            name = Path(caller[0]).name
+            by_caller[name] = by_caller.get(name, 0.0) + ct * per
+            calls[name] = calls.get(name, 0) + nc
+    lines.append("")
+    lines.append("libsumo getters/setters (without simulationStep), by calling file:")
+    for name, ms in sorted(by_caller.items(), key=lambda kv: -kv[1]):
+        lines.append(f"  {ms:8.3f} ms/step  {calls[name] / steps:8.0f} calls/step  {name}")
+    lines.append("")
+    lines.append("top 15 by own time (tottime):")
+    buf = io.StringIO()
+    pstats.Stats(profiler, stream=buf).sort_stats("tottime").print_stats(15)
+    text = buf.getvalue()
+    start = text.find("   ncalls")
+    lines.append(text[start:].rstrip() if start >= 0 else text.rstrip())
+    return "\n".join(lines)
+
+
+# --- driver ------------------------------------------------------------------------------------
+def run_job(job: dict, tmp: Path) -> dict:
+    result_path = tmp / f"result_{job['size']}_{job['kind']}.json"
+    job = {**job, "result": str(result_path)}
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (str(REPO), env.get("PYTHONPATH", "")) if p)
+    t0 = time.perf_counter()
+    proc = subprocess.run(
+        [sys.executable, str(Path(__file__).resolve()), "--worker", json.dumps(job)],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        check=False,
+    )
+    wall = time.perf_counter() - t0
+    if proc.returncode != 0 or not result_path.exists():
+        return {"error": f"worker exited with status {proc.returncode} (traceback above)", "wall_s": wall}
+    out = json.loads(result_path.read_text())
+    out["wall_s"] = wall
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
+    parser.add_argument("--sizes", type=int, nargs="+", default=[100, 500, 1000], help="vehicles in the net")
+    parser.add_argument("--steps", type=int, default=300, help="timed steps per run")
+    parser.add_argument("--window", choices=("fill", "plateau"), default="fill", help="see the docstring")
+    parser.add_argument(
+        "--variants",
+        nargs="+",
+        choices=list(VARIANTS),
+        default=["pcbf", "pcbf-noest"],
+        help="controlled runs per size (the first one is profiled)",
+    )
+    parser.add_argument("--no-profile", action="store_true", help="skip the cProfile of the largest size")
+    parser.add_argument("--profile-steps", type=int, default=200, help="profiled steps after the window")
+    parser.add_argument("--worker", help=argparse.SUPPRESS)
+    args = parser.parse_args(argv)
+    _import_package()
+
+    if args.worker:
+        job = json.loads(args.worker)
+        out = worker_plain(job) if job["kind"] == "plain" else worker_controlled(job)
+        Path(job["result"]).write_text(json.dumps(out))
+        return 0
+
+    from sumo_pcbf.sumo.networks import build_network
+    from sumo_pcbf.sumo.session import SUMO_VERSION
+
+    sizes = sorted(set(args.sizes))
+    profile_size = None if args.no_profile else sizes[-1]
+    print(
+        f"bench_cosim: {platform.python_implementation()} {platform.python_version()}, SUMO {SUMO_VERSION}, "
+        f"{os.cpu_count()} CPUs, {platform.machine()}; seed {SEED}, step {STEP_S} s, window {args.window}, "
+        f"{args.steps} timed steps"
+    )
+    print(
+        f"demand: main {MAIN_VPH:g} veh/h on {MAIN_LANES} lanes, ramp {RAMP_VPH:g} veh/h; controlled runs "
+        "100 % penetration, pcbf-adaptive, trajectories off"
+    )
+    rows = []
+    profile_text = None
+    t_all = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="bench-cosim-") as tmp_name:
+        tmp = Path(tmp_name)
+        for size in sizes:
+            extra = args.profile_steps if size == profile_size else 0
+            layout = plan(size, args.steps, extra, args.window)
+            net = build_network(layout["spec"], tmp / f"net_{size}")
+            common = base_overrides(net, layout["n_steps"], layout["k0"])
+            job = {
+                "size": size,
+                "k0": layout["k0"],
+                "steps": args.steps,
+                "n_steps": layout["n_steps"],
+            }
+            length_km = (
+                layout["spec"].main_end_x_m / 1e3
+            )  # main road from its start to its end, incl. the merge
+            print(
+                f"\n[{size}] main road {length_km:.1f} km, window steps {layout['k0']}.."
+                f"{layout['k0'] + args.steps} (t = {layout['k0'] * STEP_S:.0f}"
+                f"..{(layout['k0'] + args.steps) * STEP_S:.0f} s)",
+                flush=True,
+            )
+            results = {"plain": run_job({**job, "kind": "plain", "overrides": common}, tmp)}
+            for i, variant in enumerate(args.variants):
+                vjob = {**job, "kind": variant, "overrides": common + VARIANTS[variant]}
+                if i == 0 and size == profile_size:
+                    vjob["profile_steps"] = args.profile_steps
+                results[variant] = run_job(vjob, tmp)
+            for name, res in results.items():
+                if "error" in res:
+                    print(f"  {name:<12} ERROR: {res['error']}", flush=True)
+                    continue
+                extra_info = ""
+                if "summary" in res:
+                    s = res["summary"]
+                    extra_info = (
+                        f", collisions {s['collisions']}, teleports {s['teleports']}, "
+                        f"infeasible steps {s['infeasible_steps']}"
+                    )
+                print(
+                    f"  {name:<12} {res['ms_mean']:7.2f} ms/step (median {res['ms_median']:.2f}, "
+                    f"p95 {res['ms_p95']:.2f}), vehicles {res['n_mean']:.0f} [{res['n_min']}..{res['n_max']}], "
+                    f"warm-up {res['warmup_wall_s']:.0f} s, process {res['wall_s']:.0f} s{extra_info}",
+                    flush=True,
+                )
+                if "profile" in res:
+                    profile_text = res["profile"]
+            rows.append((size, results))
+
+    # The table.
+    names = ["plain", *args.variants]
+    head = f"{'target':>6} | " + " | ".join(f"{'veh ' + n:>15}" for n in names)
+    head += " | " + " | ".join(f"{n + ' ms/step':>18}" for n in names)
+    head += " | " + " | ".join(f"{n + '/plain':>16}" for n in args.variants)
+    head += " | " + " | ".join(f"{n + ' us/veh':>17}" for n in names)
+    print("\n" + head)
+    print("-" * len(head))
+
+    def cell(res: dict, key: str, width: int, fmt: str) -> str:
+        return f"{'error':>{width}}" if "error" in res else f"{res[key]:>{width}{fmt}}"
+
+    verdict = None
+    for size, results in rows:
+        plain = results["plain"]
+        line = f"{size:>6} | " + " | ".join(cell(results[n], "n_mean", 15, ".0f") for n in names)
+        line += " | " + " | ".join(cell(results[n], "ms_mean", 18, ".2f") for n in names)
+        ratios = []
+        for n in args.variants:
+            r = results[n]
+            ok = "error" not in r and "error" not in plain
+            ratio = r["ms_mean"] / plain["ms_mean"] if ok else float("nan")
+            ratios.append(f"{ratio:>15.2f}x")
+            if n == "pcbf" and size == sizes[-1] and ok:
+                verdict = (size, ratio, r["n_mean"], plain["n_mean"])
+        line += " | " + " | ".join(ratios)
+        line += " | " + " | ".join(cell(results[n], "us_per_veh_step", 17, ".2f") for n in names)
+        print(line)
+    print(
+        "(ms/step: mean wall time per step over the window; veh: mean vehicles in the network then; "
+        "us/veh: microseconds per vehicle-step)"
+    )
+    if verdict is not None:
+        size, ratio, n_c, n_p = verdict
+        state = "met" if ratio <= 2.5 else "NOT met"
+        print(
+            f"target pcbf <= 2.5x plain SUMO at {size} vehicles (100 % controlled): {ratio:.2f}x -> {state} "
+            f"(vehicles: pcbf {n_c:.0f}, plain {n_p:.0f})"
+        )
+    print(f"total {time.perf_counter() - t_all:.0f} s")
+    if profile_text:
+        print(f"\n[{profile_size}] {profile_text}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
