@@ -72,13 +72,21 @@ MAIN_VPH = 6000.0
 RAMP_VPH = 400.0
 # Upper bound of any vehicle's speed (the vtype's maxSpeed is 44 m/s), for sizing the fill network.
 V_BOUND_MPS = 48.0
+# Vehicles SUMO actually inserts per second at this demand (fewer than the nominal 1.78: some
+# departures wait for a gap), and a lower bound of it for sizing the network.
+INFLOW_EST = 1.55
+INFLOW_MIN = 1.3
 # Mean speed of SUMO's drivers on this road at this demand, for sizing the plateau network.
 V_PLAIN_MPS = 30.5
 PLATEAU_WARMUP_TRAVEL_TIMES = 1.3
 
 VARIANTS = {
     "pcbf": ["control.penetration=1.0", 'control.controller="pcbf-adaptive"', "estimator.enabled=true"],
-    "pcbf-noest": ["control.penetration=1.0", 'control.controller="pcbf-adaptive"', "estimator.enabled=false"],
+    "pcbf-noest": [
+        "control.penetration=1.0",
+        'control.controller="pcbf-adaptive"',
+        "estimator.enabled=false",
+    ],
     "bookkeeping": ["control.penetration=1.0", 'control.controller="sumo"'],
 }
 
@@ -93,19 +101,26 @@ def _import_package() -> None:
 
 # --- the layout of one size -----------------------------------------------------------------------
 def plan(n_target: int, steps: int, extra_steps: int, window: str) -> dict:
-    """Network length and window start for about ``n_target`` vehicles in the window."""
+    """The network for about ``n_target`` vehicles in the window, and the window (see the docstring).
+
+    ``fill``: the window start is found by a calibration run of plain SUMO (the step at which the
+    count reaches ``n_target`` minus half the window's inflow); ``n_steps`` here is an upper bound,
+    and the main road is long enough that no vehicle reaches its end within it. ``plateau``: the
+    window starts at a fixed step.
+    """
     from sumo_pcbf.sumo.networks import SHIPPED
 
     base = SHIPPED["onramp_2lane"]
-    inflow = (MAIN_VPH + RAMP_VPH) / 3600.0  # veh/s
     if window == "fill":
-        t_centre = n_target / inflow
-        k0 = max(1, round(t_centre / STEP_S - steps / 2))
-        t_end = (k0 + steps + extra_steps + 1) * STEP_S
-        total_m = V_BOUND_MPS * t_end + 200.0
+        k0 = None
+        n_start = max(1, n_target - round(0.5 * steps * STEP_S * INFLOW_EST))
+        n_steps = round(n_target / INFLOW_MIN / STEP_S) + steps + extra_steps + 1
+        total_m = V_BOUND_MPS * n_steps * STEP_S + 200.0
     else:
-        total_m = n_target / inflow * V_PLAIN_MPS
+        total_m = n_target / INFLOW_EST * V_PLAIN_MPS
         k0 = round(PLATEAU_WARMUP_TRAVEL_TIMES * total_m / V_PLAIN_MPS / STEP_S)
+        n_start = None
+        n_steps = k0 + steps + extra_steps + 1
     downstream = max(base.main_downstream_length_m, total_m - UPSTREAM_M - base.accel_lane_length_m)
     spec = base.replace(
         name=f"bench_{n_target}",
@@ -113,7 +128,7 @@ def plan(n_target: int, steps: int, extra_steps: int, window: str) -> dict:
         main_upstream_length_m=UPSTREAM_M,
         main_downstream_length_m=math.ceil(downstream),
     )
-    return {"spec": spec, "k0": k0, "n_steps": k0 + steps + extra_steps + 1}
+    return {"spec": spec, "k0": k0, "n_start": n_start, "n_steps": n_steps}
 
 
 def base_overrides(net_file: Path, n_steps: int, k0: int) -> list[str]:
@@ -202,10 +217,16 @@ def worker_plain(job: dict) -> dict:
         )
         session = SumoSession(command)
         sim = session.start()
+        count = sim.vehicle.getIDCount
+        step = sim.simulationStep
         try:
+            if job["kind"] == "calibrate":  # the first step that sees n_start vehicles
+                for k in range(job["n_steps"]):
+                    if count() >= job["n_start"]:
+                        return {"k_start": k}
+                    step()
+                return {"k_start": None}
             window = _Window(job["k0"], job["steps"])
-            count = sim.vehicle.getIDCount
-            step = sim.simulationStep
             for k in range(job["n_steps"]):
                 window.record(k, count)
                 step()
@@ -245,13 +266,15 @@ def worker_controlled(job: dict) -> dict:
         for key in ("vehicles_inserted", "collisions", "teleports", "infeasible_steps", "safe_set_violations")
     }
     if profiler is not None and len(prof_t) == 2:
-        out["profile"] = profile_report(profiler, profile_steps, (prof_t[1] - prof_t[0]) * 1e3 / profile_steps)
+        out["profile"] = profile_report(
+            profiler, profile_steps, (prof_t[1] - prof_t[0]) * 1e3 / profile_steps
+        )
     return out
 
 
 # --- profile report --------------------------------------------------------------------------------
 def _label(key: tuple) -> str:
-    file, line, name = key
+    file, _line, name = key
     if file == "~":
         return name
     return f"{Path(file).name}:{name}"
@@ -367,7 +390,7 @@ def main(argv: list[str] | None = None) -> int:
 
     if args.worker:
         job = json.loads(args.worker)
-        out = worker_plain(job) if job["kind"] == "plain" else worker_controlled(job)
+        out = worker_plain(job) if job["kind"] in ("plain", "calibrate") else worker_controlled(job)
         Path(job["result"]).write_text(json.dumps(out))
         return 0
 
@@ -394,20 +417,28 @@ def main(argv: list[str] | None = None) -> int:
             extra = args.profile_steps if size == profile_size else 0
             layout = plan(size, args.steps, extra, args.window)
             net = build_network(layout["spec"], tmp / f"net_{size}")
-            common = base_overrides(net, layout["n_steps"], layout["k0"])
-            job = {
-                "size": size,
-                "k0": layout["k0"],
-                "steps": args.steps,
-                "n_steps": layout["n_steps"],
-            }
-            length_km = (
-                layout["spec"].main_end_x_m / 1e3
-            )  # main road from its start to its end, incl. the merge
+            k0, n_steps = layout["k0"], layout["n_steps"]
+            if k0 is None:
+                calib = run_job(
+                    {
+                        "size": size,
+                        "kind": "calibrate",
+                        "n_start": layout["n_start"],
+                        "n_steps": n_steps,
+                        "overrides": base_overrides(net, n_steps, 0),
+                    },
+                    tmp,
+                )
+                k0 = calib.get("k_start")
+                if k0 is None:
+                    print(f"\n[{size}] calibration failed: {calib}", flush=True)
+                    continue
+                n_steps = k0 + args.steps + extra + 1
+            common = base_overrides(net, n_steps, k0)
+            job = {"size": size, "k0": k0, "steps": args.steps, "n_steps": n_steps}
             print(
-                f"\n[{size}] main road {length_km:.1f} km, window steps {layout['k0']}.."
-                f"{layout['k0'] + args.steps} (t = {layout['k0'] * STEP_S:.0f}"
-                f"..{(layout['k0'] + args.steps) * STEP_S:.0f} s)",
+                f"\n[{size}] main road {layout['spec'].main_end_x_m / 1e3:.1f} km, timed steps {k0}.."
+                f"{k0 + args.steps} (t = {k0 * STEP_S:.1f}..{(k0 + args.steps) * STEP_S:.1f} s)",
                 flush=True,
             )
             results = {"plain": run_job({**job, "kind": "plain", "overrides": common}, tmp)}
@@ -429,7 +460,8 @@ def main(argv: list[str] | None = None) -> int:
                     )
                 print(
                     f"  {name:<12} {res['ms_mean']:7.2f} ms/step (median {res['ms_median']:.2f}, "
-                    f"p95 {res['ms_p95']:.2f}), vehicles {res['n_mean']:.0f} [{res['n_min']}..{res['n_max']}], "
+                    f"p95 {res['ms_p95']:.2f}), vehicles {res['n_mean']:.0f} "
+                    f"[{res['n_min']}..{res['n_max']}], "
                     f"warm-up {res['warmup_wall_s']:.0f} s, process {res['wall_s']:.0f} s{extra_info}",
                     flush=True,
                 )
@@ -437,37 +469,36 @@ def main(argv: list[str] | None = None) -> int:
                     profile_text = res["profile"]
             rows.append((size, results))
 
-    # The table.
+    # The table: per run the mean vehicle count, mean ms per step, ratio to plain, us per vehicle-step.
     names = ["plain", *args.variants]
-    head = f"{'target':>6} | " + " | ".join(f"{'veh ' + n:>15}" for n in names)
-    head += " | " + " | ".join(f"{n + ' ms/step':>18}" for n in names)
-    head += " | " + " | ".join(f"{n + '/plain':>16}" for n in args.variants)
-    head += " | " + " | ".join(f"{n + ' us/veh':>17}" for n in names)
-    print("\n" + head)
-    print("-" * len(head))
-
-    def cell(res: dict, key: str, width: int, fmt: str) -> str:
-        return f"{'error':>{width}}" if "error" in res else f"{res[key]:>{width}{fmt}}"
-
+    widths = {n: 23 if n == "plain" else 31 for n in names}
+    top = f"{'':>6} | " + " | ".join(f"{n:^{widths[n]}}" for n in names)
+    sub = f"{'size':>6} | " + " | ".join(
+        f"{'veh':>5} {'ms/step':>8} {'us/veh':>8}" + ("" if n == "plain" else f" {'ratio':>7}") for n in names
+    )
+    print("\n" + top)
+    print(sub)
+    print("-" * len(sub))
     verdict = None
     for size, results in rows:
         plain = results["plain"]
-        line = f"{size:>6} | " + " | ".join(cell(results[n], "n_mean", 15, ".0f") for n in names)
-        line += " | " + " | ".join(cell(results[n], "ms_mean", 18, ".2f") for n in names)
-        ratios = []
-        for n in args.variants:
+        cells = []
+        for n in names:
             r = results[n]
-            ok = "error" not in r and "error" not in plain
-            ratio = r["ms_mean"] / plain["ms_mean"] if ok else float("nan")
-            ratios.append(f"{ratio:>15.2f}x")
-            if n == "pcbf" and size == sizes[-1] and ok:
-                verdict = (size, ratio, r["n_mean"], plain["n_mean"])
-        line += " | " + " | ".join(ratios)
-        line += " | " + " | ".join(cell(results[n], "us_per_veh_step", 17, ".2f") for n in names)
-        print(line)
+            if "error" in r or "error" in plain:
+                cells.append(f"{'error':^{widths[n]}}" if "error" in r else f"{'(no plain)':^{widths[n]}}")
+                continue
+            text = f"{r['n_mean']:>5.0f} {r['ms_mean']:>8.2f} {r['us_per_veh_step']:>8.2f}"
+            if n != "plain":
+                ratio = r["ms_mean"] / plain["ms_mean"]
+                text += f" {ratio:>6.2f}x"
+                if n == "pcbf" and size == sizes[-1]:
+                    verdict = (size, ratio, r["n_mean"], plain["n_mean"])
+            cells.append(text)
+        print(f"{size:>6} | " + " | ".join(cells))
     print(
-        "(ms/step: mean wall time per step over the window; veh: mean vehicles in the network then; "
-        "us/veh: microseconds per vehicle-step)"
+        "(veh: mean vehicles in the network over the window; ms/step: mean wall time per step; us/veh: "
+        "microseconds per vehicle-step; ratio: ms/step over plain's)"
     )
     if verdict is not None:
         size, ratio, n_c, n_p = verdict

@@ -133,7 +133,7 @@ class EstimatorConfig:
     saturation_tol: float = 1e-3
     significance: float = 1e-6
     window: int = 24
-    max_wait: int = 6
+    max_wait: int = 4
     max_partners: int = 3
     converge_tol: float = 1e-6
     converge_updates: int = 3
