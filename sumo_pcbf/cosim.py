@@ -362,20 +362,25 @@ class PcbfController:
         dxp = x_i - x_j
         dist = np.sqrt(np.einsum("pk,pk->p", dxp, dxp))
         h_pair = dist**2 - r**2
+
+        def rows_of(sel: IntArray):
+            """P-CBF rows of the pairs ``sel`` (their egos' styles, positions as used in h)."""
+            e_idx, o_idx = pairs.ego[sel], pairs.other[sel]
+            return pair_rows(
+                x_i[sel],
+                velocity[e_idx],
+                heading[e_idx],
+                x_j[sel],
+                velocity[o_idx],
+                alpha[e_idx],
+                r[sel],
+                self.dt,
+            )
+
         lc_rows = None
         if np.any(is_lc & ego_ctrl):
             li = np.flatnonzero(is_lc & ego_ctrl)
-            e_idx, o_idx = pairs.ego[li], pairs.other[li]
-            rows = pair_rows(
-                x_i[li],
-                velocity[e_idx],
-                heading[e_idx],
-                x_j[li],
-                velocity[o_idx],
-                alpha[e_idx],
-                r[li],
-                self.dt,
-            )
+            rows = rows_of(li)
             lc_rows = (li, rows.c, rows.d)
         lc_open = self._lane_change_gate(sim, ids, uid, controlled, lane, pairs, h_pair, lc_rows)
         # The rear vehicle is responsible: a controlled vehicle does not speed up to escape a
@@ -394,18 +399,8 @@ class PcbfController:
         local[ci] = np.arange(ci.size)
         row_veh, row_c, row_d = [], [], []
         if ri.size:
-            e_idx, o_idx = pairs.ego[ri], pairs.other[ri]
-            rows = pair_rows(
-                x_i[ri],
-                velocity[e_idx],
-                heading[e_idx],
-                x_j[ri],
-                velocity[o_idx],
-                alpha[e_idx],
-                r[ri],
-                self.dt,
-            )
-            row_veh.append(local[e_idx])
+            rows = rows_of(ri)
+            row_veh.append(local[pairs.ego[ri]])
             row_c.append(rows.c)
             row_d.append(rows.d)
         # The end of a lane that must be left is a standing obstacle.
