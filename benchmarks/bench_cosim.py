@@ -2,47 +2,59 @@
 
 Run: ``python benchmarks/bench_cosim.py [--sizes 100 500 1000] [--steps 300] [--no-profile]``
 (from a source checkout; ``PYTHONPATH=.`` is not needed, the script finds the package itself).
+``--variants pcbf pcbf-noest bookkeeping`` adds a run with controller ``sumo``; ``--help`` lists all.
 
 What runs. For each size N the script builds a 4-lane version of the shipped ``onramp_2lane`` network
 (1 km upstream of the 250 m acceleration lane, a long downstream section) in a temporary folder and
 drives the default scenario (``scenarios/onramp.toml``) on it with 6000 veh/h on the main road and
 400 veh/h on the ramp, seed 42, 0.1 s steps. Each measurement runs in its own subprocess (libsumo
-allows one simulation per process):
+allows one simulation per process), one after the other:
 
-- ``plain``: the exact SUMO command of :func:`sumo_pcbf.runner.run` (same net, routes, detectors,
-  outputs, seed) through libsumo, with nothing but ``simulationStep()`` and ``vehicle.getIDCount()``
-  in the loop;
-- ``pcbf``: :func:`sumo_pcbf.runner.run` with 100 % controlled vehicles
-  (``control.penetration=1.0``), controller ``pcbf-adaptive``, estimator on, no trajectories;
-- ``pcbf-noest``: the same with ``estimator.enabled=false`` (``--variants`` also offers
-  ``bookkeeping``: controller ``sumo``, i.e. the runner's per-step bookkeeping without a takeover).
+- ``plain``: the SUMO command of :func:`sumo_pcbf.runner.run` (same net, routes, detectors, outputs,
+  seed, end) through libsumo, with nothing but ``simulationStep()`` and ``vehicle.getIDCount()`` in
+  the loop;
+- ``pcbf``: :func:`sumo_pcbf.runner.run` with 100 % controlled vehicles (``control.penetration=1.0``),
+  controller ``pcbf-adaptive``, estimator on, no trajectories;
+- ``pcbf-noest``: the same with ``estimator.enabled=false``;
+- ``bookkeeping`` (only on request): controller ``sumo``, i.e. the runner and the controller's
+  per-step reading and bookkeeping without a takeover. This is not plain SUMO.
 
-What is timed. The wall time of every step (one ``on_sim_step`` callback to the next; for ``pcbf``
-that is the controller step, the runner's bookkeeping and ``simulationStep``) over a window of
-``--steps`` steps, after a warm-up that is not timed. The window's vehicle counts are printed for
-every run: the ratio compares like with like only if they agree.
+What is timed. Every step of a window of ``--steps`` steps after an untimed warm-up: wall time
+(``perf_counter``) from one ``on_sim_step`` callback to the next (for the controlled runs that is
+the controller step, the runner's bookkeeping and ``simulationStep``), the process's CPU time over
+the window (``process_time``: a busy neighbour process does not inflate it; when wall and CPU differ,
+the machine was contended) and the wall time inside ``simulationStep`` (a thin wrapper around
+libsumo's). The window's vehicle counts are printed for every run: a ratio compares like with like
+only if they agree.
 
-- ``--window fill`` (default): the window is centred on the time at which the inflow has put N
-  vehicles on the road, and the downstream section is long enough (at 48 m/s) that no vehicle has
-  reached its end by the end of the window. The count is then the number inserted, so it is the
-  same with and without the controller (controlled vehicles drive slower than SUMO's drivers, so a
-  plateau holds more of them); the merge area upstream is in steady operation by then. The count
-  rises by ~1.8 veh/s through the window (about +-27 around N for 300 steps).
+- ``--window fill`` (default): a calibration run of plain SUMO finds the step at which the count
+  reaches N minus half the window's inflow, so that the window is centred on N vehicles; the
+  downstream section is long enough (at 48 m/s) that no vehicle reaches its end by then. The count
+  is then the number of vehicles inserted, the same with and without the controller (controlled
+  vehicles drive slower than SUMO's drivers, so a plateau would hold more of them), while the merge
+  area upstream is in steady operation. The count rises by ~1.55 veh/s through the window (about
+  N +- 25 for 300 steps).
 - ``--window plateau``: the network is sized so that plain SUMO plateaus at about N vehicles
-  (assuming 30.5 m/s, what SUMO's drivers average on this road), and the window starts after 1.3
-  travel times. The controlled run holds more vehicles then: compare the per-vehicle columns.
+  (assuming 30.5 m/s, what SUMO's drivers average here) and the window starts after 1.3 travel
+  times. The controlled runs hold more vehicles then: compare the per-vehicle figures (``us/veh``
+  in the per-run lines).
 
-Output: one table row per size with the mean vehicle count of each run, the mean ms per step
-(``ms/step``), the ratio controlled / plain, and the time per vehicle-step in microseconds. With the
-profile on (the default), the controlled run of the largest size is profiled with cProfile for
-``--profile-steps`` further steps after its timed window (so the timing itself is not inflated), and
-the breakdown (inclusive ms per step of the controller's parts, libsumo calls by caller, the top 15
-functions by own time) goes to stderr. Profiled times carry cProfile's overhead; read them as shares.
+Output: per run one line (mean, median and p95 ms per step, CPU, time inside simulationStep, vehicle
+count, us per vehicle-step, warm-up time, the run's collisions / teleports / infeasible steps), then
+one table row per size with the mean vehicle count, wall / CPU / simulationStep ms per step of each run
+and the ratios of the controlled runs to plain (wall and CPU), and the verdict on the target (``pcbf``
+at most 2.5x plain at the largest size). Unless ``--no-profile``, the ``pcbf`` run of the largest size
+goes on after its timed window (which is not affected) for ``--profile-steps`` steps with cheap part
+timers (exclusive ms per step of SUMO's step, the rest of the runner loop and each part of the
+controller, plus a replay of the controller's libsumo reads), then as many steps under cProfile
+(inclusive ms per step of the controller's callees, libsumo calls by caller, the top 15 functions by
+own time); that report goes to stderr. cProfile's overhead inflates many small calls, so read its
+figures as shares.
 
 The machine this was written on has 2 noisy cores: the runs of one size go back to back, and only
-ratios from one invocation are meaningful; compare figures across invocations with care. At the
-default sizes a full run takes about 2-4 minutes (the warm-up of the 1000-vehicle controlled run,
-~5600 controlled steps, dominates).
+ratios from one invocation are meaningful; check wall against CPU, and compare figures across
+invocations with care. At the default sizes a run takes about 2 minutes (the warm-up of the
+1000-vehicle controlled runs, ~5500 controlled steps each, dominates).
 """
 
 from __future__ import annotations
@@ -145,34 +157,161 @@ def base_overrides(net_file: Path, n_steps: int, k0: int) -> list[str]:
 
 
 # --- workers (one simulation per process) -------------------------------------------------------
-class _Window:
-    """Per-step timestamps and vehicle counts over steps k0 .. k0 + steps (inclusive)."""
+class _SumoClock:
+    """Wraps ``simulationStep`` of the API module to add up the wall time spent inside SUMO's step."""
 
-    def __init__(self, k0: int, steps: int) -> None:
-        self.k0, self.steps = k0, steps
-        self.t = np.full(steps + 1, np.nan)
+    def __init__(self, module) -> None:
+        self.total = 0.0
+        self.module = module
+        self.original = module.simulationStep
+
+        def timed_step(*args):
+            t = time.perf_counter()
+            try:
+                return self.original(*args)
+            finally:
+                self.total += time.perf_counter() - t
+
+        module.simulationStep = timed_step
+
+    def restore(self) -> None:
+        self.module.simulationStep = self.original
+
+
+class _Window:
+    """Per-step clocks and vehicle counts at steps k0 .. k0 + steps (inclusive).
+
+    Wall time (``perf_counter``), this process's CPU time (``process_time``: what other processes on a
+    busy machine do not inflate) and the wall time spent in SUMO's ``simulationStep``.
+    """
+
+    def __init__(self, k0: int, steps: int, clock: _SumoClock) -> None:
+        self.k0, self.steps, self.clock = k0, steps, clock
+        self.wall = np.full(steps + 1, np.nan)
+        self.cpu = np.full(steps + 1, np.nan)
+        self.sumo = np.full(steps + 1, np.nan)
         self.n = np.zeros(steps + 1, dtype=np.int64)
         self.t_start = time.perf_counter()
 
     def record(self, k: int, count_fn) -> None:
         i = k - self.k0
         if 0 <= i <= self.steps:
-            self.t[i] = time.perf_counter()
+            self.wall[i] = time.perf_counter()
+            self.cpu[i] = time.process_time()
+            self.sumo[i] = self.clock.total
             self.n[i] = count_fn()
 
     def result(self) -> dict:
-        dt_ms = np.diff(self.t) * 1e3
+        wall_ms = np.diff(self.wall) * 1e3
         n = self.n[:-1]
         return {
-            "ms_mean": float(np.mean(dt_ms)),
-            "ms_median": float(np.median(dt_ms)),
-            "ms_p95": float(np.percentile(dt_ms, 95)),
+            "ms_mean": float(np.mean(wall_ms)),
+            "ms_median": float(np.median(wall_ms)),
+            "ms_p95": float(np.percentile(wall_ms, 95)),
+            "cpu_ms": float((self.cpu[-1] - self.cpu[0]) * 1e3 / self.steps),
+            "sumo_ms": float((self.sumo[-1] - self.sumo[0]) * 1e3 / self.steps),
             "n_mean": float(np.mean(n)),
             "n_min": int(n.min()),
             "n_max": int(n.max()),
-            "us_per_veh_step": float(np.sum(dt_ms) * 1e3 / max(1, int(np.sum(n)))),
-            "warmup_wall_s": float(self.t[0] - self.t_start),
+            "us_per_veh_step": float(np.sum(wall_ms) * 1e3 / max(1, int(np.sum(n)))),
+            "warmup_wall_s": float(self.wall[0] - self.t_start),
         }
+
+
+class _PartTimers:
+    """Exclusive wall time of selected functions (an inner timed call is not counted in its caller).
+
+    Installed by replacing the functions on their classes and modules for a stretch of steps; each
+    call costs about a microsecond, so over ~20 calls per step the overhead is small, unlike
+    cProfile's. Functions that do not exist (the code changed) are skipped.
+    """
+
+    def __init__(self) -> None:
+        self.excl: dict[str, float] = {}
+        self.calls: dict[str, int] = {}
+        self.stack: list[float] = []
+        self.undo: list[tuple[object, str, object]] = []
+
+    def _wrap(self, label: str, fn):
+        timers = self
+
+        def timed(*args, **kwargs):
+            timers.stack.append(0.0)
+            t = time.perf_counter()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                elapsed = time.perf_counter() - t
+                inner = timers.stack.pop()
+                timers.excl[label] = timers.excl.get(label, 0.0) + elapsed - inner
+                timers.calls[label] = timers.calls.get(label, 0) + 1
+                if timers.stack:
+                    timers.stack[-1] += elapsed
+
+        return timed
+
+    def patch(self, owner, name: str, label: str) -> None:
+        raw = vars(owner).get(name) if isinstance(owner, type) else getattr(owner, name, None)
+        if raw is None:
+            return
+        if isinstance(raw, classmethod | staticmethod):
+            new = type(raw)(self._wrap(label, raw.__func__))
+        else:
+            new = self._wrap(label, raw)
+        self.undo.append((owner, name, raw))
+        setattr(owner, name, new)
+
+    def install(self) -> None:
+        from sumo_pcbf import cosim, estimator, safety_filter
+        from sumo_pcbf.adaptive import StyleTable
+        from sumo_pcbf.sumo.geometry import LaneGeometry
+
+        ctl = cosim.PcbfController
+        for owner, name, label in (
+            (ctl, "step", STEP_SELF),
+            (ctl, "_register", "_register (new vehicles: getters, modes)"),
+            (LaneGeometry, "locate", "geometry.locate"),
+            (cosim, "conflict_pairs", "conflict_pairs"),
+            (ctl, "_update_estimator", "_update_estimator (own work)"),
+            (cosim, "style_samples", "estimator: style_samples"),
+            (estimator.StyleEstimator, "update", "estimator: StyleEstimator.update"),
+            (estimator.StyleEstimator, "slots", "estimator: slots/alpha/converged lookups"),
+            (estimator.StyleEstimator, "alpha", "estimator: slots/alpha/converged lookups"),
+            (estimator.StyleEstimator, "converged", "estimator: slots/alpha/converged lookups"),
+            (estimator.StyleEstimator, "samples_used", "estimator: slots/alpha/converged lookups"),
+            (StyleTable, "respond", "adaptive: StyleTable.respond"),
+            (ctl, "_primary_partner", "_primary_partner"),
+            (cosim, "pair_rows", "pair_rows (P-CBF rows)"),
+            (ctl, "_lane_change_gate", "_lane_change_gate"),
+            (ctl, "_nominal", "_nominal"),
+            (safety_filter.FilterProblem, "build", "filter: FilterProblem.build"),
+            (safety_filter.ExactFilter, "solve", "filter: solve"),
+            (safety_filter.OsqpFilter, "solve", "filter: solve"),
+        ):
+            self.patch(owner, name, label)
+
+    def uninstall(self) -> None:
+        for owner, name, raw in reversed(self.undo):
+            setattr(owner, name, raw)
+        self.undo.clear()
+
+
+STEP_SELF = "PcbfController.step itself"
+
+
+def _replay_reads(sim) -> float:
+    """Wall time [ms] of the controller's per-vehicle libsumo reads, replayed once (best of 3)."""
+    V = sim.vehicle
+    best = math.inf
+    for _ in range(3):
+        t = time.perf_counter()
+        ids = list(V.getIDList())
+        n = len(ids)
+        np.fromiter((V.getSpeed(v) for v in ids), dtype=np.float64, count=n)
+        [V.getLaneID(v) for v in ids]
+        np.fromiter((V.getLanePosition(v) for v in ids), dtype=np.float64, count=n)
+        best = min(best, time.perf_counter() - t)
+    return best * 1e3
 
 
 def worker_plain(job: dict) -> dict:
@@ -217,21 +356,22 @@ def worker_plain(job: dict) -> dict:
         )
         session = SumoSession(command)
         sim = session.start()
+        clock = _SumoClock(sim)
         count = sim.vehicle.getIDCount
-        step = sim.simulationStep
         try:
             if job["kind"] == "calibrate":  # the first step that sees n_start vehicles
                 for k in range(job["n_steps"]):
                     if count() >= job["n_start"]:
                         return {"k_start": k}
-                    step()
+                    sim.simulationStep()
                 return {"k_start": None}
-            window = _Window(job["k0"], job["steps"])
+            window = _Window(job["k0"], job["steps"], clock)
             for k in range(job["n_steps"]):
                 window.record(k, count)
-                step()
+                sim.simulationStep()
                 count()
         finally:
+            clock.restore()
             session.close()
     return window.result()
 
@@ -240,35 +380,51 @@ def worker_controlled(job: dict) -> dict:
     """``sumo_pcbf.runner.run`` with the variant's overrides; optionally profile after the window."""
     import cProfile
 
+    import libsumo
+
     from sumo_pcbf.runner import run
 
-    window = _Window(job["k0"], job["steps"])
+    clock = _SumoClock(libsumo)  # the runner calls sim.simulationStep() on this module
+    window = _Window(job["k0"], job["steps"], clock)
     profile_steps = job.get("profile_steps", 0)
-    p_start, p_stop = job["k0"] + job["steps"], job["k0"] + job["steps"] + profile_steps
+    # After the timed window: profile_steps steps with the part timers, then as many under cProfile.
+    t_start = job["k0"] + job["steps"]
+    p_start, p_stop = t_start + profile_steps, t_start + 2 * profile_steps
+    timers = _PartTimers() if profile_steps else None
     profiler = cProfile.Profile() if profile_steps else None
-    prof_t: list[float] = []
+    marks: dict = {"variant": job["kind"]}
 
     def on_sim_step(sim, k: int) -> None:
         window.record(k, sim.vehicle.getIDCount)
-        if profiler is not None:
-            if k == p_start:
-                prof_t.append(time.perf_counter())
-                profiler.enable()
-            elif k == p_stop:
-                profiler.disable()
-                prof_t.append(time.perf_counter())
+        if timers is None:
+            return
+        if k == t_start:
+            marks.update(t0=time.perf_counter(), sumo0=clock.total, n0=sim.vehicle.getIDCount())
+            timers.install()
+        elif k == p_start:
+            timers.uninstall()
+            marks.update(t1=time.perf_counter(), sumo1=clock.total, n1=sim.vehicle.getIDCount())
+            marks["reads_ms"] = _replay_reads(sim)
+            marks["p0"] = time.perf_counter()
+            profiler.enable()
+        elif k == p_stop:
+            profiler.disable()
+            marks["p1"] = time.perf_counter()
 
-    result = run(None, seed=SEED, overrides=job["overrides"], on_sim_step=on_sim_step, progress=False)
+    try:
+        result = run(None, seed=SEED, overrides=job["overrides"], on_sim_step=on_sim_step, progress=False)
+    finally:
+        clock.restore()
     out = window.result()
     s = result.summary
     out["summary"] = {
         key: s.get(key)
         for key in ("vehicles_inserted", "collisions", "teleports", "infeasible_steps", "safe_set_violations")
     }
-    if profiler is not None and len(prof_t) == 2:
-        out["profile"] = profile_report(
-            profiler, profile_steps, (prof_t[1] - prof_t[0]) * 1e3 / profile_steps
-        )
+    if timers is not None and "p1" in marks:
+        profiled_ms = (marks["p1"] - marks["p0"]) * 1e3 / profile_steps
+        parts = timers_report(timers, marks, profile_steps)
+        out["profile"] = parts + "\n\n" + profile_report(profiler, profile_steps, profiled_ms)
     return out
 
 
@@ -278,6 +434,33 @@ def _label(key: tuple) -> str:
     if file == "~":
         return name
     return f"{Path(file).name}:{name}"
+
+
+def timers_report(timers: _PartTimers, marks: dict, steps: int) -> str:
+    """Exclusive ms per step of the controller's parts, SUMO's step and the rest of the runner loop."""
+    per = 1e3 / steps
+    wall = (marks["t1"] - marks["t0"]) * per
+    sumo = (marks["sumo1"] - marks["sumo0"]) * per
+    parts = {label: t * per for label, t in timers.excl.items()}
+    controller = sum(parts.values())
+    lines = [
+        f"where the time goes: {marks['variant']}, {steps} steps after the timed window, "
+        f"{marks['n0']}..{marks['n1']} vehicles; exclusive wall ms per step (part timers, ~1 us per call)",
+        f"  {wall:8.3f}  total per step",
+        f"  {sumo:8.3f}  SUMO simulationStep",
+        f"  {wall - sumo - controller:8.3f}  runner loop besides the controller (digest, stats, callback)",
+        f"  {controller:8.3f}  controller (PcbfController.step and everything it calls):",
+    ]
+    for label, ms in sorted(parts.items(), key=lambda kv: -kv[1]):
+        calls = timers.calls[label] / steps
+        note = ""
+        if label == STEP_SELF:
+            note = (
+                f"  <- libsumo reads of all vehicles (replayed: {marks['reads_ms']:.3f} ms), "
+                "setAcceleration per vehicle, array glue"
+            )
+        lines.append(f"      {ms:8.3f}  {label}  [{calls:.1f} calls/step]{note}")
+    return "\n".join(lines)
 
 
 def profile_report(profiler, steps: int, wall_ms: float) -> str:
@@ -298,7 +481,7 @@ def profile_report(profiler, steps: int, wall_ms: float) -> str:
         return sorted(out, reverse=True)
 
     lines = [
-        f"cProfile of the pcbf run over {steps} steps after the timed window",
+        f"cProfile over the next {steps} steps",
         f"  wall time per step under the profiler: {wall_ms:.2f} ms (cProfile overhead included)",
         "",
         "inclusive ms per step (children of a function are called from it):",
@@ -405,8 +588,8 @@ def main(argv: list[str] | None = None) -> int:
         f"{args.steps} timed steps"
     )
     print(
-        f"demand: main {MAIN_VPH:g} veh/h on {MAIN_LANES} lanes, ramp {RAMP_VPH:g} veh/h; controlled runs "
-        "100 % penetration, pcbf-adaptive, trajectories off"
+        f"demand: main {MAIN_VPH:g} veh/h on {MAIN_LANES} lanes, ramp {RAMP_VPH:g} veh/h; controlled runs: "
+        "100 % penetration, trajectories off"
     )
     rows = []
     profile_text = None
@@ -414,7 +597,7 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory(prefix="bench-cosim-") as tmp_name:
         tmp = Path(tmp_name)
         for size in sizes:
-            extra = args.profile_steps if size == profile_size else 0
+            extra = 2 * args.profile_steps if size == profile_size else 0
             layout = plan(size, args.steps, extra, args.window)
             net = build_network(layout["spec"], tmp / f"net_{size}")
             k0, n_steps = layout["k0"], layout["n_steps"]
@@ -459,9 +642,10 @@ def main(argv: list[str] | None = None) -> int:
                         f"infeasible steps {s['infeasible_steps']}"
                     )
                 print(
-                    f"  {name:<12} {res['ms_mean']:7.2f} ms/step (median {res['ms_median']:.2f}, "
-                    f"p95 {res['ms_p95']:.2f}), vehicles {res['n_mean']:.0f} "
-                    f"[{res['n_min']}..{res['n_max']}], "
+                    f"  {name:<12} wall {res['ms_mean']:6.2f} ms/step (median {res['ms_median']:.2f}, "
+                    f"p95 {res['ms_p95']:.2f}), cpu {res['cpu_ms']:.2f}, in simulationStep "
+                    f"{res['sumo_ms']:.2f}; vehicles {res['n_mean']:.0f} [{res['n_min']}..{res['n_max']}], "
+                    f"{res['us_per_veh_step']:.2f} us/veh-step; "
                     f"warm-up {res['warmup_wall_s']:.0f} s, process {res['wall_s']:.0f} s{extra_info}",
                     flush=True,
                 )
@@ -469,14 +653,14 @@ def main(argv: list[str] | None = None) -> int:
                     profile_text = res["profile"]
             rows.append((size, results))
 
-    # The table: per run the mean vehicle count, mean ms per step, ratio to plain, us per vehicle-step.
+    # The table: per run the mean vehicle count and ms per step (wall, CPU, inside simulationStep),
+    # and for the controlled runs the ratios to plain (wall, CPU).
     names = ["plain", *args.variants]
-    widths = {n: 23 if n == "plain" else 31 for n in names}
-    top = f"{'':>6} | " + " | ".join(f"{n:^{widths[n]}}" for n in names)
-    sub = f"{'size':>6} | " + " | ".join(
-        f"{'veh':>5} {'ms/step':>8} {'us/veh':>8}" + ("" if n == "plain" else f" {'ratio':>7}") for n in names
-    )
-    print("\n" + top)
+    group = {n: f"{'veh':>5} {'wall':>6} {'cpu':>6} {'sumo':>6}" for n in names}
+    for n in args.variants:
+        group[n] += f" {'x wall':>7} {'x cpu':>6}"
+    print("\n" + f"{'':>5} | " + " | ".join(f"{n:^{len(group[n])}}" for n in names))
+    sub = f"{'size':>5} | " + " | ".join(group[n] for n in names)
     print(sub)
     print("-" * len(sub))
     verdict = None
@@ -484,28 +668,28 @@ def main(argv: list[str] | None = None) -> int:
         plain = results["plain"]
         cells = []
         for n in names:
-            r = results[n]
+            r, width = results[n], len(group[n])
             if "error" in r or "error" in plain:
-                cells.append(f"{'error':^{widths[n]}}" if "error" in r else f"{'(no plain)':^{widths[n]}}")
+                cells.append(f"{'error' if 'error' in r else '(no plain)':^{width}}")
                 continue
-            text = f"{r['n_mean']:>5.0f} {r['ms_mean']:>8.2f} {r['us_per_veh_step']:>8.2f}"
+            text = f"{r['n_mean']:>5.0f} {r['ms_mean']:>6.2f} {r['cpu_ms']:>6.2f} {r['sumo_ms']:>6.2f}"
             if n != "plain":
-                ratio = r["ms_mean"] / plain["ms_mean"]
-                text += f" {ratio:>6.2f}x"
+                ratio, ratio_cpu = r["ms_mean"] / plain["ms_mean"], r["cpu_ms"] / plain["cpu_ms"]
+                text += f" {ratio:>6.2f}x {ratio_cpu:>5.2f}x"
                 if n == "pcbf" and size == sizes[-1]:
-                    verdict = (size, ratio, r["n_mean"], plain["n_mean"])
+                    verdict = (size, ratio, ratio_cpu, r["n_mean"], plain["n_mean"])
             cells.append(text)
-        print(f"{size:>6} | " + " | ".join(cells))
+        print(f"{size:>5} | " + " | ".join(cells))
     print(
-        "(veh: mean vehicles in the network over the window; ms/step: mean wall time per step; us/veh: "
-        "microseconds per vehicle-step; ratio: ms/step over plain's)"
+        "(veh: mean vehicles in the network over the timed window; wall / cpu: mean wall / process CPU "
+        "ms per step; sumo: wall ms per step inside simulationStep; x: ratio to plain)"
     )
     if verdict is not None:
-        size, ratio, n_c, n_p = verdict
+        size, ratio, ratio_cpu, n_c, n_p = verdict
         state = "met" if ratio <= 2.5 else "NOT met"
         print(
-            f"target pcbf <= 2.5x plain SUMO at {size} vehicles (100 % controlled): {ratio:.2f}x -> {state} "
-            f"(vehicles: pcbf {n_c:.0f}, plain {n_p:.0f})"
+            f"target pcbf <= 2.5x plain SUMO at {size} vehicles (100 % controlled): {ratio:.2f}x wall "
+            f"({ratio_cpu:.2f}x cpu) -> {state} (vehicles: pcbf {n_c:.0f}, plain {n_p:.0f})"
         )
     print(f"total {time.perf_counter() - t_all:.0f} s")
     if profile_text:
