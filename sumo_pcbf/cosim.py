@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import hashlib
 from dataclasses import dataclass, field
+from itertools import repeat
 from types import ModuleType
 from typing import Any
 
@@ -253,8 +254,7 @@ class PcbfController:
     # -- vehicles ----------------------------------------------------------------------------
     def _register(self, sim: ModuleType, ids: list[str]) -> IntArray:
         reg = self.registry
-        get = reg.uid_of.get
-        uid = np.fromiter((get(v, -1) for v in ids), dtype=np.intp, count=len(ids))
+        uid = np.fromiter(map(reg.uid_of.get, ids, repeat(-1)), dtype=np.intp, count=len(ids))
         new = []
         for k in np.flatnonzero(uid < 0).tolist():
             vid = ids[k]
@@ -312,9 +312,11 @@ class PcbfController:
         uid = self._register(sim, ids)
         self._uid_now = uid
         reg = self.registry
-        speed = np.fromiter((V.getSpeed(v) for v in ids), dtype=np.float64, count=n)
-        lane = self.table.index_of([V.getLaneID(v) for v in ids])
-        lanepos = np.fromiter((V.getLanePosition(v) for v in ids), dtype=np.float64, count=n)
+        # One getter per vehicle and variable is the fastest read libsumo offers (subscriptions
+        # cost more per step); map() keeps the loop in C.
+        speed = np.fromiter(map(V.getSpeed, ids), dtype=np.float64, count=n)
+        lane = self.table.index_of(list(map(V.getLaneID, ids)))
+        lanepos = np.fromiter(map(V.getLanePosition, ids), dtype=np.float64, count=n)
         known = lane >= 0
         front = np.zeros((n, 2))
         heading = np.tile([1.0, 0.0], (n, 1))
@@ -461,8 +463,9 @@ class PcbfController:
             # A stopped vehicle cannot brake further: SUMO clamps speed at 0, so command what happens.
             accel = np.maximum(accel, -speed[ci] / self.dt)
             a_nom_all[ci], a_cmd_all[ci], status_all[ci] = a_nom, accel, result.status
+            set_accel, dt = V.setAcceleration, self.dt
             for k, a in zip(ci.tolist(), accel.tolist(), strict=True):
-                V.setAcceleration(ids[k], a, self.dt)
+                set_accel(ids[k], a, dt)
             c = self.counters
             c["cav_steps"] += int(ci.size)
             c["interventions"] += int(np.count_nonzero(result.intervened))
@@ -621,7 +624,8 @@ class PcbfController:
 
     def _update_estimator(self, uid_now: IntArray, speed_now: FloatArray, t: float) -> None:
         """Feed the estimator last step's samples: every controlled observer o watches each target j
-        it conflicts with, interacting with j's leader and merge partners k."""
+        it negotiates with (merge and lane-change partners; also its leader with
+        ``estimator.targets = "all"``), interacting with j's leader and merge partners k."""
         prev = self.prev
         if prev is None:
             return
@@ -631,7 +635,10 @@ class PcbfController:
         now_speed[uid_now] = speed_now
         a_real = (now_speed[prev.uid] - prev.speed) / self.dt  # NaN for vehicles gone
         p = prev.pairs
-        obs_mask = reg.controlled[prev.uid[p.ego]] & (p.kind != PairKind.FOLLOWER)
+        watched = (p.kind == PairKind.MERGE) | (p.kind == PairKind.LANE_CHANGE)
+        if self.scenario.estimator.targets == "all":
+            watched |= p.kind == PairKind.LEADER
+        obs_mask = reg.controlled[prev.uid[p.ego]] & watched
         if not np.any(obs_mask):
             return
         # Partners of each target: its LEADER and MERGE pairs.

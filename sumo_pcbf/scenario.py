@@ -275,6 +275,9 @@ class EstimatorSettings:
         window: Ring-buffer length used to establish a pair.
         converge_tol: Relative change under which an estimate counts as unchanged.
         converge_updates: Unchanged updates in a row after which an estimate has converged.
+        targets: Whose style each controlled vehicle estimates: ``"partners"`` (the vehicles it
+            negotiates a merge or lane change with, the paper's prediction objects) or ``"all"``
+            (also its leader).
     """
 
     enabled: bool
@@ -284,6 +287,7 @@ class EstimatorSettings:
     window: int
     converge_tol: float
     converge_updates: int
+    targets: str = "partners"
 
 
 @dataclass(frozen=True)
@@ -714,6 +718,7 @@ _SCHEMA = _Table(
                 "window": _Key(_integer(ge=2), 24),  # >= q + 1, checked below
                 "converge_tol": _positive(1e-6),
                 "converge_updates": _Key(_integer(ge=1), 3),
+                "targets": _Key(_string(choices=("partners", "all")), "partners"),
             }
         ),
         "adaptive": _Table(

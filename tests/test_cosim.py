@@ -151,7 +151,7 @@ def test_estimates_of_controlled_targets_recover_their_true_style():
     """In SUMO, an observer's converged estimate of a controlled target is that target's alpha."""
     from sumo_pcbf.pcbf import kappa
 
-    result = run(None, overrides=["output.trajectories=false"])
+    result = run(None, overrides=["output.trajectories=false", 'estimator.targets="all"'])
     est = result.estimates
     assert len(est) and result.trajectories is None
     done = est[est.converged & est.target_controlled]
