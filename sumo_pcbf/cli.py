@@ -1,7 +1,8 @@
 """The ``sumo-pcbf`` command line: parse, call, print. No logic lives here.
 
-Exit codes: 0 success; 1 the simulation failed (outputs written so far stay on disk); 2 a bad scenario
-or bad arguments (one line on stderr, no traceback); 3 a finished run missed a ``--require``.
+Exit codes: 0 success; 1 the simulation (or the sweep machinery) failed (outputs written so far stay
+on disk); 2 a bad scenario, sweep file or arguments (one line on stderr, no traceback); 3 a finished run
+missed a ``--require``; 130 interrupted.
 """
 
 from __future__ import annotations
@@ -27,6 +28,24 @@ def _demo(args: argparse.Namespace) -> int:
 
     print("\n".join(run_demo(dt=args.dt).lines()))
     return EXIT_OK
+
+
+def _paper(args: argparse.Namespace) -> int:
+    from .experiments.paper import paper_command
+
+    return paper_command(args)
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from .experiments.sweep import sweep_command
+
+    return sweep_command(args)
+
+
+def _report(args: argparse.Namespace) -> int:
+    from .experiments.study_report import report_command
+
+    return report_command(args)
 
 
 def _network(args: argparse.Namespace) -> int:
@@ -144,6 +163,24 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--dt", type=float, default=0.1, help="control step [s] (default 0.1)")
     demo.set_defaults(handler=_demo)
 
+    from .experiments.paper import add_paper_arguments
+    from .experiments.study_report import add_report_arguments
+    from .experiments.sweep import add_sweep_arguments
+
+    paper = commands.add_parser("paper", help="reproduce the paper's four experiments, with a report")
+    add_paper_arguments(paper)
+    paper.set_defaults(handler=_paper)
+
+    sweep = commands.add_parser(
+        "sweep", help="run a sweep of scenarios, locally or on a Dask cluster (resumable)"
+    )
+    add_sweep_arguments(sweep)
+    sweep.set_defaults(handler=_sweep)
+
+    report = commands.add_parser("report", help="write report.md and plots of a sweep folder")
+    add_report_arguments(report)
+    report.set_defaults(handler=_report)
+
     from .sumo.networks import add_network_arguments
 
     network = commands.add_parser("network", help="build the on-ramp networks with netconvert")
@@ -170,6 +207,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SumoPcbfError as exc:
         _error(str(exc))
         return EXIT_USAGE
+    except KeyboardInterrupt:
+        _error("interrupted; run the same command again to resume a sweep")
+        return 130
 
 
 if __name__ == "__main__":

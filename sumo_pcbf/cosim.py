@@ -14,7 +14,8 @@ same code runs in :func:`sumo_pcbf.runner.run`, in a user's TraCI loop
 
 Geometry. Barriers use vehicle *centres* (SUMO reports the front bumper: centre = front - L/2 e) and
 ``h = ||x_i - x_j||^2 - r^2`` with ``r = R_safe + max(0, (L_i + L_j)/2 - 5 m)`` (``R_safe`` is meant for
-two 5 m cars; longer vehicles add their extra half-lengths). Pairs on parallel lanes (lane-change
+two 5 m cars; longer vehicles add their extra half-lengths); the filter's rows add a 1 mm margin to
+``r`` (:data:`ROW_MARGIN_M`), the safety figures do not. Pairs on parallel lanes (lane-change
 targets) use the longitudinal part of ``dx`` only: the neighbour is projected onto the ego's heading.
 
 Nominal controller (documented, SUMO-independent): cruise to the desired speed with a comfortable
@@ -54,7 +55,11 @@ LC_MODE_BLOCKED = 0
 SPEED_MODE_TAKEOVER = 32  # no SUMO clamps: the commanded acceleration is realised exactly
 REFERENCE_LENGTH_M = 5.0
 LANE_END_MARGIN_M = 1.0
-H_TOL = 1e-6  # [m^2] h below -H_TOL is a violation; a steady state at h = 0 rounds to +-1e-14
+ROW_MARGIN_M = 1e-3
+"""[m] the filter's rows use ``r + 1 mm``: a vehicle that settles on its boundary in steady following
+(h -> 0) stays just inside the safe set measured with ``r``, instead of dithering around h = 0 by the
+discrete-time residual of the one-step prediction (seen: h down to -2.6e-6 m^2, 0.2 um)."""
+H_TOL = 1e-9  # [m^2] h below -H_TOL counts as a violation (the rounding of d^2 - r^2 is ~1e-12)
 
 
 def assignment(seed: int, vehicle_id: str) -> tuple[float, float]:
@@ -375,7 +380,7 @@ class PcbfController:
                 x_j[sel],
                 velocity[o_idx],
                 alpha[e_idx],
-                r[sel],
+                r[sel] + ROW_MARGIN_M,
                 self.dt,
             )
 
@@ -425,7 +430,7 @@ class PcbfController:
             xi, xj, rr = self._pair_geometry(
                 centre, heading, length, e_idx, o_idx, np.zeros(e_idx.size, bool)
             )
-            c, d = pairwise_rows(xi, heading[e_idx], xj, alpha[e_idx], a_j_full, rr, self.dt)
+            c, d = pairwise_rows(xi, heading[e_idx], xj, alpha[e_idx], a_j_full, rr + ROW_MARGIN_M, self.dt)
             row_veh.append(local[e_idx])
             row_c.append(c)
             row_d.append(d)
@@ -664,7 +669,14 @@ class PcbfController:
         projected = p.kind[pk] == PairKind.LANE_CHANGE
         xj, xk, r = self._pair_geometry(prev.centre, prev.heading, prev.length, j_rep, k_rep, projected)
         s = style_samples(
-            xj, prev.velocity[j_rep], prev.heading[j_rep], a_real[j_rep], xk, prev.velocity[k_rep], r, self.dt
+            xj,
+            prev.velocity[j_rep],
+            prev.heading[j_rep],
+            a_real[j_rep],
+            xk,
+            prev.velocity[k_rep],
+            r + ROW_MARGIN_M,  # the radius j's rows use
+            self.dt,
         )
         uj = prev.uid[j_rep]
         ctrl_j = reg.controlled[uj]
