@@ -99,6 +99,7 @@ class StepRecord:
     pair_other: IntArray
     pair_both_controlled: NDArray[np.bool_]
     pair_kind: NDArray[np.int8]
+    alpha: FloatArray  # (n, q) style each controlled vehicle used this step (NaN rows otherwise)
     filter_result: FilterResult | None
 
 
@@ -535,6 +536,7 @@ class PcbfController:
             pair_other=pairs.other[safety],
             pair_both_controlled=both[safety],
             pair_kind=pairs.kind[safety],
+            alpha=alpha,
             filter_result=result,
         )
         if self.on_step is not None:
@@ -683,6 +685,9 @@ class PcbfController:
         lo = np.where(ctrl_j, self.a_min, -reg.decel[uj])
         hi = np.where(ctrl_j, self.a_max, reg.accel[uj])
         sat = StyleEstimator.saturated(a_real[j_rep], lo, hi, self.estimator.config.saturation_tol)
+        # A target coasting at exactly zero acceleration is cruising, not yielding to anyone; at
+        # 0.01 s steps a few such samples can fit q weights to 1e-9 by accident.
+        sat |= np.abs(a_real[j_rep]) < 1e-9
         slots = self.estimator.slots(prev.uid[o_rep], uj)
         report = self.estimator.update(slots, s.h, s.y, sat, s.scale)
         self.counters["estimator_samples"] += int(o_rep.size)

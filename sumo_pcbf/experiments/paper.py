@@ -9,8 +9,9 @@ merge (``networks/merge_1lane.net.xml``) at the paper's 0.01 s step:
     A main-road P-CBF car (the *target*) yields to two very aggressive ramp cars; an observer behind
     it estimates its ``alpha`` online. 30 trials with random styles (:func:`prediction_styles`),
     including ``gamma h`` alone and ``h^3`` alone, up to ``q = 3``. Per trial: the RMSE of the final
-    estimate (paper units) and the number of steps from the first step at which the target's row
-    binds (the first usable sample) to the first converged estimate.
+    estimate (paper units) and the steps to convergence: the steps at which the target's row binds
+    with its acceleration inside its bounds (the samples the regression can use) up to the first
+    converged estimate, and every step since the first such one.
 ``classic`` (experiment 2, ``two_car.toml``)
     Ego on the main road, merger on the ramp with ``kappa = 0.2 h``; the ego uses the classic CBF
     ``gamma h`` for a range of ``gamma``, and ``gamma h^3`` (the order) both normalised to the same
@@ -41,6 +42,7 @@ time by default (libsumo allows one simulation per process).
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import math
 import multiprocessing
@@ -82,7 +84,7 @@ PAPER = {
 
 MERGE_X_M = 300.0  # x of the merge point node (300, 0): a car has passed it once its front is beyond
 CAR_LENGTH_M = 5.0  # every car of the paper's route files
-H_TOL_M2 = 1e-6  # h below -H_TOL is a violation (the package's tolerance)
+H_TOL_M2 = 1e-9  # [m^2] h below -H_TOL counts as a violation (the rounding of d^2 - r^2 is ~1e-12)
 SERIES_EVERY = 10  # keep every 10th step (0.1 s) of the time series in paper.json
 PREDICTION_SEED = 20240601
 PREDICTION_GAMMA = (0.15, 0.3)  # [1/s] range of the random trials' strength at the reference gap
@@ -95,11 +97,14 @@ RAW_WEIGHTS = (0.0, 0.5, 1.0)
 LOOP_EGO_START_M = 18.0  # the ego's departPos in in_the_loop.rou.xml
 LOOP_SENSITIVITY_STARTS = (14.0, 16.0, 20.0, 22.0, 24.0)
 LOOP_ABLATIONS = (  # (label, ego start, estimator overrides): why the paper scenarios' settings
-    ("package defaults: envelope_tol 1e-9, converge_updates 3", LOOP_EGO_START_M,
-     ("estimator.envelope_tol=1e-9", "estimator.converge_updates=3")),
+    (
+        "package defaults: envelope_tol 1e-9, converge_updates 3",
+        LOOP_EGO_START_M,
+        ("estimator.envelope_tol=1e-9", "estimator.converge_updates=3"),
+    ),
     ("converge_updates 3", 20.0, ("estimator.converge_updates=3",)),
     ("converge_updates 3", 24.0, ("estimator.converge_updates=3",)),
-)  # fmt: skip
+)
 QUICK_TRIALS = (0, 5, 20)  # one gamma*h, one h^3 and one q = 3 trial for the fast test subset
 
 
@@ -209,8 +214,11 @@ class _Recorder:
             self._binding(rec, centre)
 
     def _binding(self, rec, centre: np.ndarray) -> None:
+        from .. import cosim
         from ..pcbf import kappa
 
+        # The controller's rows may use a slightly larger radius than the safety figures.
+        margin = float(getattr(cosim, "ROW_MARGIN_M", 0.0))
         index = {vid: k for k, vid in enumerate(rec.ids)}
         for i, j, alphas in self.watch:
             key, bound = f"{i}-{j}", False
@@ -226,8 +234,9 @@ class _Recorder:
                     c = -2.0 * dt * float(dx @ e)
                     hdot_free = 2.0 * float(dx @ dv)
                     a = float(rec.a_command[ki])
+                    h_row = float(dx @ dx) - (float(rec.pair_r[p]) + margin) ** 2
                     for alpha in alphas:
-                        d = hdot_free + float(kappa(alpha, rec.pair_h[p]))
+                        d = hdot_free + float(kappa(alpha, h_row))
                         scale = abs(d) + abs(c * a) + 1e-12
                         if abs(c * a - d) <= 1e-9 * scale:
                             bound = True
@@ -285,7 +294,7 @@ def _run_case(spec: dict[str, Any]) -> dict[str, Any]:
         scenario = load_scenario(spec["scenario"], overrides)
         rec = _Recorder(spec.get("watch", ()))
         rec.dt = float(scenario.simulation.step_length_s)
-        result = run(scenario, on_step=rec)
+        result = run(scenario, on_step=rec, progress=False)
     summary = result.summary
     dt = rec.dt
     data = rec.arrays()
@@ -311,8 +320,11 @@ def _run_case(spec: dict[str, Any]) -> dict[str, Any]:
     vehicles = {}
     for vid, d in data.items():
         passed = np.flatnonzero(d["front_x"] >= MERGE_X_M)
-        firsts = [b["first_usable_s"] for k, b in binding.items()
-                  if k.split("-", 1)[0] == vid and b["first_usable_s"] is not None]  # fmt: skip
+        firsts = [
+            b["first_usable_s"]
+            for k, b in binding.items()
+            if k.split("-", 1)[0] == vid and b["first_usable_s"] is not None
+        ]
         vehicles[vid] = {
             "controlled": bool(np.any(d["status"] >= 0)),
             "pass_time_s": float(d["t"][passed[0]]) if passed.size else None,
@@ -364,6 +376,8 @@ def _run_case(spec: dict[str, Any]) -> dict[str, Any]:
             "infeasible_steps": int(summary["infeasible_steps"]),
             "relaxed_steps": int(summary["relaxed_steps"]),
             "fallback_steps": int(summary["fallback_steps"]),
+            # Controlled cars whose rows could not all be met at the first step: a bad start state.
+            "infeasible_at_start": int(sum(int(d["status"][0] > 0) for d in data.values())),
         },
         "vehicles": vehicles,
         "binding": binding,
@@ -394,17 +408,19 @@ def _run_case(spec: dict[str, Any]) -> dict[str, Any]:
         # Usable samples of the first pair's target (its row binds, acceleration inside the bounds)
         # up to and including the sample that made the estimate converge: the paper's "time steps".
         observer, target = spec["estimates"][0]
-        conv = [r["time_s"] for r in out["estimates"][f"{observer}->{target}"] if r["converged"]]
+        first_rows = out["estimates"][f"{observer}->{target}"]
+        conv = [r["time_s"] for r in first_rows if r["converged"]]
         mine = [v for k, v in usable_times.items() if k.split("-", 1)[0] == target]
-        if conv and mine:
+        if mine:
             times = np.unique(np.round(np.concatenate(mine), 6))
-            out["usable_steps_to_convergence"] = int(np.count_nonzero(times <= conv[0] + 1e-9))
+            for r in first_rows:
+                r["binding_step"] = int(np.count_nonzero(times <= r["time_s"] + 1e-9))
+            if conv:
+                out["usable_steps_to_convergence"] = int(np.count_nonzero(times <= conv[0] + 1e-9))
     return out
 
 
-def _execute(
-    specs: list[dict[str, Any]], workers: int, progress: bool, label: str
-) -> list[dict[str, Any]]:
+def _execute(specs: list[dict[str, Any]], workers: int, progress: bool, label: str) -> list[dict[str, Any]]:
     """Run the cases (in order of ``specs``), ``workers`` SUMO processes at a time."""
     results: list[dict[str, Any] | None] = [None] * len(specs)
 
@@ -508,14 +524,22 @@ def _prediction_trial(res: dict[str, Any], h_ref: float) -> dict[str, Any]:
     history = []
     for e in est:
         k = None if first_bind is None else round((e["time_s"] - first_bind) / dt) + 1
-        history.append({"step": k, "time_s": e["time_s"], "alpha": e["alpha"], "converged": e["converged"]})
+        history.append(
+            {
+                "step": k,
+                "binding_step": e.get("binding_step"),
+                "time_s": e["time_s"],
+                "alpha": e["alpha"],
+                "converged": e["converged"],
+            }
+        )
     return {
         "trial": meta["trial"],
         "kind": meta["kind"],
         "gamma0": meta["gamma0"],
         "weights": meta["weights"],
         "true_alpha": truth.tolist(),
-        "final_alpha": final.tolist(),
+        "final_alpha": final.tolist() if est else None,
         "final_converged": bool(est[-1]["converged"]) if est else False,
         "converged": bool(conv),
         "rmse": rmse,
@@ -553,9 +577,21 @@ def experiment_prediction(
                 "binding_steps": _stats(k_rows, "binding_steps_to_convergence"),
                 "control_steps": _stats(k_rows, "steps_to_convergence"),
             }
+    from ..scenario import load_scenario
+
+    est_cfg = load_scenario(scenario_path("prediction.toml")).estimator
     return {
         "scenario": "prediction.toml",
         "yardstick": y,
+        "estimator": {
+            "q": est_cfg.q,
+            "envelope_tol": est_cfg.envelope_tol,
+            "converge_tol": est_cfg.converge_tol,
+            "converge_updates": est_cfg.converge_updates,
+            "ridge": est_cfg.ridge,
+            "window": est_cfg.window,
+            "targets": est_cfg.targets,
+        },
         "trials": rows,
         "n_trials": len(rows),
         "n_converged": int(sum(r["converged"] for r in rows)),
@@ -642,7 +678,7 @@ def _sweep_row(res: dict[str, Any]) -> dict[str, Any]:
 def _flips(rows: list[dict[str, Any]], key: str) -> list[dict[str, Any]]:
     """Where the merge order changes between consecutive rows of a sweep (sorted by ``key``)."""
     out = []
-    for a, b in zip(rows, rows[1:], strict=False):
+    for a, b in itertools.pairwise(rows):
         if a["order"] != b["order"]:
             out.append({"from": a[key], "to": b[key], "orders": [a["order"], b["order"]]})
     return out
@@ -671,11 +707,20 @@ def classic_specs(
         specs.append(_two_car_spec(f"gamma*h g={g:g}", "classic", [g], {"form": "gamma*h", "gamma": g}))
     for g in gammas:
         alpha = weighted_alpha(g, [0.0, 1.0], h_ref)
-        specs.append(_two_car_spec(f"gamma*h^3 (normalised) g={g:g}", "classic", alpha,
-                                   {"form": "gamma*h^3 normalised", "gamma": g}))  # fmt: skip
+        specs.append(
+            _two_car_spec(
+                f"gamma*h^3 (normalised) g={g:g}",
+                "classic",
+                alpha,
+                {"form": "gamma*h^3 normalised", "gamma": g},
+            )
+        )
     for g in raw_gammas:
-        specs.append(_two_car_spec(f"gamma*h^3 (SI) g={g:g}", "classic", [0.0, g],
-                                   {"form": "gamma*h^3 SI", "gamma": g}))  # fmt: skip
+        specs.append(
+            _two_car_spec(
+                f"gamma*h^3 (SI) g={g:g}", "classic", [0.0, g], {"form": "gamma*h^3 SI", "gamma": g}
+            )
+        )
     return specs
 
 
@@ -729,11 +774,18 @@ def weighting_specs(
     specs = []
     for w in weights:
         alpha = weighted_alpha(WEIGHT_GAMMA, [1.0 - w, w], h_ref)
-        specs.append(_two_car_spec(f"w={w:g} (normalised)", "weighting", alpha,
-                                   {"basis": "normalised", "w": w, "gamma0": WEIGHT_GAMMA}))  # fmt: skip
+        specs.append(
+            _two_car_spec(
+                f"w={w:g} (normalised)",
+                "weighting",
+                alpha,
+                {"basis": "normalised", "w": w, "gamma0": WEIGHT_GAMMA},
+            )
+        )
     for w in raw_weights:
-        specs.append(_two_car_spec(f"w={w:g} (SI)", "weighting", [1.0 - w, w],
-                                   {"basis": "SI", "w": w, "gamma0": 1.0}))  # fmt: skip
+        specs.append(
+            _two_car_spec(f"w={w:g} (SI)", "weighting", [1.0 - w, w], {"basis": "SI", "w": w, "gamma0": 1.0})
+        )
     return specs
 
 
@@ -924,8 +976,10 @@ def experiment_loop(
         "without": at(LOOP_EGO_START_M, False),
         "with": at(LOOP_EGO_START_M, True),
         "result": comparisons[0],
-        "sensitivity": sorted(comparisons[: 1 + len([s for s in sensitivity if s != LOOP_EGO_START_M])],
-                              key=lambda c: c["ego_start_m"]),  # fmt: skip
+        "sensitivity": sorted(
+            comparisons[: 1 + len([s for s in sensitivity if s != LOOP_EGO_START_M])],
+            key=lambda c: c["ego_start_m"],
+        ),
         "ablations": ablation_rows,
         "safety": _safety_total(results),
         "wall_time_s": time.perf_counter() - wall0,
@@ -955,6 +1009,7 @@ def _safety_total(results: list[dict[str, Any]]) -> dict[str, Any]:
         "relaxed_steps": sum(x["relaxed_steps"] for x in s),
         "fallback_steps": sum(x["fallback_steps"] for x in s),
         "runs_with_infeasible_steps": sum(x["infeasible_steps"] > 0 for x in s),
+        "infeasible_at_start": sum(x["infeasible_at_start"] for x in s),
     }
 
 
@@ -999,15 +1054,21 @@ def evaluate_claims(results: dict[str, Any]) -> list[dict[str, Any]]:
                 f"first binding one: median {_fmt(cs['median'], '.0f')}, worst {_fmt(cs['max'], '.0f')} "
                 f"(trial {cs['max_trial']})",
                 bs["median"] is not None and bs["median"] <= PAPER["converge_steps"],
-                "q + 1 = 4 binding samples establish the fit, 3 unchanged updates converge it; steps at "
-                "which the target brakes at a_min (its row cannot bind) carry no information and "
-                "delay the h^3-heavy styles",
+                f"q + 1 = {p['estimator']['q'] + 1} binding samples establish the fit, "
+                f"{p['estimator']['converge_updates']} unchanged updates converge it; steps at which the "
+                "target brakes at a_min (its row cannot bind) carry no information and delay the "
+                "h^3-heavy styles",
             )
         )
         kinds = p["by_kind"]
         special = [kinds.get("gamma*h"), kinds.get("h^3")]
-        ok = all(k and k["converged"] == k["trials"] and k["rmse"]["max"] is not None
-                 and k["rmse"]["max"] <= PAPER["rmse_mean"] for k in special)  # fmt: skip
+        ok = all(
+            k
+            and k["converged"] == k["trials"]
+            and k["rmse"]["max"] is not None
+            and k["rmse"]["max"] <= PAPER["rmse_mean"]
+            for k in special
+        )
         claims.append(
             _claim(
                 "Special cases gamma*h and h^3 predicted as well as the rest",
@@ -1116,16 +1177,19 @@ def evaluate_claims(results: dict[str, Any]) -> list[dict[str, Any]]:
         coll = sum(s["collisions"] for s in safety)
         viol = sum(s["violating_steps"] for s in safety)
         runs = sum(s["runs"] for s in safety)
-        min_h = min((s["min_h_controlled_m2"] for s in safety if s["min_h_controlled_m2"] is not None),
-                    default=None)  # fmt: skip
+        min_h = min(
+            (s["min_h_controlled_m2"] for s in safety if s["min_h_controlled_m2"] is not None), default=None
+        )
         min_hm = min((s["min_h_mixed_m2"] for s in safety if s["min_h_mixed_m2"] is not None), default=None)
         inf = sum(s["infeasible_steps"] for s in safety)
+        at_start = sum(s["infeasible_at_start"] for s in safety)
         claims.append(
             _claim(
                 "Safety: no collision, h >= 0 throughout every run",
                 "forward invariance",
                 f"{runs} runs: {coll} collisions, {viol} steps with h < 0; min h {_fmt(min_h, '.1f')} m^2 "
-                f"(with the SUMO car {_fmt(min_hm, '.1f')} m^2); {inf} infeasible filter steps",
+                f"(with the SUMO car {_fmt(min_hm, '.1f')} m^2); {inf} infeasible filter steps, "
+                f"{at_start} of them at t = 0",
                 coll == 0 and viol == 0,
                 "infeasible steps are vehicles that could not meet every row within the acceleration "
                 "bounds (relaxed or braking at a_min); h stayed >= 0 regardless",
@@ -1158,6 +1222,15 @@ def run_paper(
     """
     if only is not None and only not in EXPERIMENTS:
         raise ValueError(f"only must be one of {', '.join(EXPERIMENTS)}, got {only!r}")
+    if figures:
+        try:  # fail before the runs, not after them
+            import matplotlib  # noqa: F401
+        except ImportError:
+            from ..errors import SumoPcbfError
+
+            raise SumoPcbfError(
+                'the figures need matplotlib: pip install "sumo-pcbf[plot]" (or pass --no-figures)'
+            ) from None
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     n = _workers(workers)
@@ -1174,7 +1247,9 @@ def run_paper(
         "weighting": lambda: experiment_weighting(
             (0.0, 0.3, 1.0) if quick else WEIGHTS, () if quick else RAW_WEIGHTS, n, progress
         ),
-        "loop": lambda: experiment_loop((), (), n, progress) if quick else experiment_loop(workers=n, progress=progress),
+        "loop": lambda: (
+            experiment_loop((), (), n, progress) if quick else experiment_loop(workers=n, progress=progress)
+        ),
     }
     for name in chosen:
         if progress:
@@ -1208,7 +1283,9 @@ def run_paper(
 # ---------------------------------------------------------------------------------------------
 def add_paper_arguments(parser: argparse.ArgumentParser) -> None:
     """The arguments of ``sumo-pcbf paper``."""
-    parser.add_argument("--out", metavar="DIR", default="runs/paper", help="output folder (default: runs/paper)")
+    parser.add_argument(
+        "--out", metavar="DIR", default="runs/paper", help="output folder (default: runs/paper)"
+    )
     parser.add_argument("--only", choices=EXPERIMENTS, default=None, help="run one experiment only")
     parser.add_argument("--workers", type=int, default=None, help="SUMO processes at a time (default: 2)")
     parser.add_argument("--no-figures", action="store_true", help="skip the PNG figures (no matplotlib)")

@@ -60,8 +60,12 @@ def _holds(h: bool | None) -> str:
 
 
 def _safety_rows(doc: dict[str, Any]) -> list[list[str]]:
-    names = {"prediction": "1 prediction", "classic": "2 classic CBF", "weighting": "3 weighting",
-             "loop": "4 in the loop"}  # fmt: skip
+    names = {
+        "prediction": "1 prediction",
+        "classic": "2 classic CBF",
+        "weighting": "3 weighting",
+        "loop": "4 in the loop",
+    }
     rows = []
     for key in ("prediction", "classic", "weighting", "loop"):
         if key not in doc:
@@ -78,6 +82,7 @@ def _safety_rows(doc: dict[str, Any]) -> list[list[str]]:
                 _f(s["min_pair_distance_m"], ".2f"),
                 f"{s['infeasible_steps']} ({s['relaxed_steps']} / {s['fallback_steps']})",
                 str(s["runs_with_infeasible_steps"]),
+                str(s["infeasible_at_start"]),
             ]
         )
     return rows
@@ -94,8 +99,8 @@ def write_report(doc: dict[str, Any], out: Path) -> Path:
     add("")
     add(
         "Lyu, Luo, Dolan: *Adaptive Safe Merging Control for Heterogeneous Autonomous Vehicles using "
-        "Parametric Control Barrier Functions*, reproduced with `sumo-pcbf "
-        f"{doc['package_version']}` on SUMO {doc['sumo_version']}: every number below comes from real "
+        "Parametric Control Barrier Functions*, reproduced with this repository's `sumo-pcbf` on "
+        f"SUMO {doc['sumo_version']}: every number below comes from real "
         "SUMO co-simulations of the scenarios in `scenarios/paper/` (the paper's single-lane zipper "
         "merge `networks/merge_1lane.net.xml`, 0.01 s steps). Regenerate with"
     )
@@ -169,8 +174,18 @@ def write_report(doc: dict[str, Any], out: Path) -> Path:
             f"{_f(cs['max'], '.0f')} (trial {cs['max_trial']}); the paper: 10 steps."
         )
         add("")
-        header = ["trial", "kind", "gamma0", "true alpha", "final estimate", "RMSE", "rel. error",
-                  "binding steps", "control steps", "a_min steps"]  # fmt: skip
+        header = [
+            "trial",
+            "kind",
+            "gamma0",
+            "true alpha",
+            "final estimate",
+            "RMSE",
+            "rel. error",
+            "binding steps",
+            "control steps",
+            "a_min steps",
+        ]
         rows = [
             [
                 str(t["trial"]),
@@ -212,8 +227,10 @@ def write_report(doc: dict[str, Any], out: Path) -> Path:
         add("")
         lines += _sweep_table(c["linear"] + c["cubic_normalised"] + c["cubic_si"], "gamma")
         add("")
-        flips = ", ".join(f"between {f['from']:g} and {f['to']:g} ({f['orders'][0]} → {f['orders'][1]})"
-                          for f in c["flips_gamma_h"])  # fmt: skip
+        flips = ", ".join(
+            f"between {f['from']:g} and {f['to']:g} ({f['orders'][0]} → {f['orders'][1]})"
+            for f in c["flips_gamma_h"]
+        )
         add(
             f"With `gamma h` the merge order flips {flips}: the larger `gamma`, the more aggressive "
             "(the ego keeps its speed and the merger yields). At the merger's own `gamma` the symmetric "
@@ -223,13 +240,19 @@ def write_report(doc: dict[str, Any], out: Path) -> Path:
         )
         add("")
         changed = [e for e in c["order_effect"] if not e["same_order"]]
+        gaps = [
+            abs(e["ego_pass_h_s"] - e["ego_pass_h3_s"])
+            for e in c["order_effect"]
+            if e["same_order"] and e["ego_pass_h_s"] is not None and e["ego_pass_h3_s"] is not None
+        ]
+        same_gap = max(gaps) if gaps else None
         add(
             "The order alone (`h` vs `h^3` at the same `gamma`) changes the merge order at "
             + (", ".join(f"`gamma` = {e['gamma']:g}" for e in changed) or "no `gamma`")
             + ": `h^3` is stronger than `h` beyond the reference gap, where the negotiation starts, "
-            "and weaker inside it. Where `gamma h` already merges in front the two orders differ by "
-            "under 0.6 s, the paper's \"too minor to tell\". In SI units `gamma h^3` with any of these "
-            "`gamma` never yields."
+            "and weaker inside it. Where `gamma h` already merges in front the two orders change the "
+            f"ego's pass time by at most {_f(same_gap)} s (the paper's 'too minor to tell'). In SI "
+            "units `gamma h^3` with any of these `gamma` never yields."
         )
         add("")
         add("![classic CBF: distance over time](classic_distance.png)")
@@ -293,14 +316,29 @@ def write_report(doc: dict[str, Any], out: Path) -> Path:
         add("")
         r, wo, wi = lp["result"], lp["without"], lp["with"]
         rows = [
-            ["ego passes the merge point", _f(r["ego_pass_without_s"], ".2f", " s"),
-             _f(r["ego_pass_with_s"], ".2f", " s"), _f(r["ego_reduction_pct"], ".1f", " %"), "39.6 %"],
-            ["merger passes the merge point", _f(r["merger_pass_without_s"], ".2f", " s"),
-             _f(r["merger_pass_with_s"], ".2f", " s"), _f(r["merger_reduction_pct"], ".1f", " %"), "10.1 %"],
-            ["task completed (last of the two)", _f(r["task_without_s"], ".2f", " s"),
-             _f(r["task_with_s"], ".2f", " s"), _f(r["task_reduction_pct"], ".1f", " %"), "16.1 %"],
+            [
+                "ego passes the merge point",
+                _f(r["ego_pass_without_s"], ".2f", " s"),
+                _f(r["ego_pass_with_s"], ".2f", " s"),
+                _f(r["ego_reduction_pct"], ".1f", " %"),
+                "39.6 %",
+            ],
+            [
+                "merger passes the merge point",
+                _f(r["merger_pass_without_s"], ".2f", " s"),
+                _f(r["merger_pass_with_s"], ".2f", " s"),
+                _f(r["merger_reduction_pct"], ".1f", " %"),
+                "10.1 %",
+            ],
+            [
+                "task completed (last of the two)",
+                _f(r["task_without_s"], ".2f", " s"),
+                _f(r["task_with_s"], ".2f", " s"),
+                _f(r["task_reduction_pct"], ".1f", " %"),
+                "16.1 %",
+            ],
             ["ego merges", r["order_without"], r["order_with"], "", "behind → front"],
-        ]  # fmt: skip
+        ]
         lines += _table(["", "without prediction", "with prediction", "reduction", "paper"], rows, "lrrrr")
         add("")
         neg_wo, neg_wi = wo["negotiation"]["interval_s"], wi["negotiation"]["interval_s"]
@@ -308,7 +346,7 @@ def write_report(doc: dict[str, Any], out: Path) -> Path:
             f"The ego's estimate of the merger converged at {_f(wi['ego_estimate_converged_s'], '.2f')} s "
             f"(estimate {_alpha(wi['ego_estimate_of_merger'])}, truth {_alpha(wi['merger_true_alpha'])}), "
             "from the merger's binding samples against the slow car "
-            f"(binding {', '.join(f'{a:.2f}–{b:.2f} s' for a, b in wi['negotiation']['merger_slow_binding'])}). "
+            f"(binding {_spans(wi['negotiation']['merger_slow_binding'])}). "
             "Negotiation (the ego's row for the merger or the merger's row for the ego binds): "
             f"{_f(neg_wo and neg_wo[0])}–{_f(neg_wo and neg_wo[1])} s without prediction, "
             f"{_f(neg_wi and neg_wi[0])}–{_f(neg_wi and neg_wi[1])} s with it "
@@ -362,10 +400,19 @@ def write_report(doc: dict[str, Any], out: Path) -> Path:
         "braking at `a_min`)."
     )
     add("")
-    header = ["experiment", "runs", "collisions", "steps with h < 0", "min h, P-CBF pairs [m²]",
-              "min h, with SUMO car [m²]", "min distance [m]", "infeasible steps (relaxed / a_min)",
-              "runs with infeasible steps"]  # fmt: skip
-    lines += _table(header, _safety_rows(doc), "lrrrrrrrr")
+    header = [
+        "experiment",
+        "runs",
+        "collisions",
+        "steps with h < 0",
+        "min h, P-CBF pairs [m²]",
+        "min h, with SUMO car [m²]",
+        "min distance [m]",
+        "infeasible steps (relaxed / a_min)",
+        "runs with infeasible steps",
+        "infeasible at t = 0",
+    ]
+    lines += _table(header, _safety_rows(doc), "lrrrrrrrrr")
     add("")
     add(
         "Infeasible steps happen where the paper's continuous-time condition meets bounded "
@@ -382,6 +429,10 @@ def write_report(doc: dict[str, Any], out: Path) -> Path:
     return path
 
 
+def _spans(segments: list[list[float]]) -> str:
+    return ", ".join(f"{a:.2f}–{b:.2f} s" for a, b in segments) or "none"
+
+
 def _r_safe(doc: dict[str, Any]) -> float:
     for key in ("classic", "weighting", "prediction"):
         if key in doc:
@@ -390,8 +441,17 @@ def _r_safe(doc: dict[str, Any]) -> float:
 
 
 def _sweep_table(rows: list[dict[str, Any]], key: str) -> list[str]:
-    header = ["ego style", key, "ego alpha", "ego merges", "ego passes [s]", "merger passes [s]",
-              "min distance [m]", "ego min speed [m/s]", "infeasible (ego / merger)"]  # fmt: skip
+    header = [
+        "ego style",
+        key,
+        "ego alpha",
+        "ego merges",
+        "ego passes [s]",
+        "merger passes [s]",
+        "min distance [m]",
+        "ego min speed [m/s]",
+        "infeasible (ego / merger)",
+    ]
     out = []
     for r in rows:
         style = r.get("form") or f"{r.get('basis')} weights"
@@ -419,8 +479,17 @@ def _mirrored(c: dict[str, Any]) -> str:
 
 
 def _loop_table(rows: list[dict[str, Any]]) -> list[str]:
-    header = ["ego start [m]", "ego merges (without → with)", "ego [s]", "merger [s]", "task [s]",
-              "ego", "merger", "task", "mirrored"]  # fmt: skip
+    header = [
+        "ego start [m]",
+        "ego merges (without → with)",
+        "ego [s]",
+        "merger [s]",
+        "task [s]",
+        "ego",
+        "merger",
+        "task",
+        "mirrored",
+    ]
     out = []
     for c in rows:
         out.append(
@@ -440,8 +509,15 @@ def _loop_table(rows: list[dict[str, Any]]) -> list[str]:
 
 
 def _ablation_table(rows: list[dict[str, Any]]) -> list[str]:
-    header = ["estimator", "ego start [m]", "ego's estimate of the merger", "ego merges",
-              "ego [s]", "merger [s]", "merger's estimate of the ego (truth)"]  # fmt: skip
+    header = [
+        "estimator",
+        "ego start [m]",
+        "ego's estimate of the merger",
+        "ego merges",
+        "ego [s]",
+        "merger [s]",
+        "merger's estimate of the ego (truth)",
+    ]
     out = []
     for c in rows:
         conv = c["ego_estimate_converged_s"]
@@ -502,56 +578,67 @@ def _save(plt, fig, path: Path) -> str:
 
 
 def _representative(p: dict[str, Any]) -> dict[str, Any]:
-    """The q = 3 trial with the median number of binding steps (else the first trial)."""
+    """The q = 3 trial with the median number of binding steps to convergence."""
     cands = [t for t in p["trials"] if t["kind"] == "q=3" and t["binding_steps_to_convergence"]]
     if not cands:
-        return p["trials"][0]
-    cands.sort(key=lambda t: (t["binding_steps_to_convergence"], t["trial"]))
-    return cands[len(cands) // 2]
+        cands = [t for t in p["trials"] if t["binding_steps_to_convergence"]] or p["trials"]
+    cands.sort(key=lambda t: (t["binding_steps_to_convergence"] or 0, t["trial"]))
+    return cands[(len(cands) - 1) // 2]
 
 
 def _fig_prediction(plt, p: dict[str, Any], out: Path) -> str:
     h_ref = p["yardstick"]["h_ref_m2"]
     t = _representative(p)
     q = len(t["true_alpha"])
-    fig = plt.figure(figsize=(10, 6.2))
-    grid = fig.add_gridspec(2, q, height_ratios=[1.0, 1.0], hspace=0.45, wspace=0.35)
-    hist = [h for h in t["history"] if h["step"] is not None]
-    last_step = max([h["step"] for h in hist] + [0]) + 8
+    fig = plt.figure(figsize=(10, 6.4))
+    grid = fig.add_gridspec(2, q, hspace=0.5, wspace=0.35)
+    hist = [h for h in t["history"] if h.get("binding_step") is not None]
+    steps = t["binding_steps_to_convergence"] or 0
+    last = max(steps, max((h["binding_step"] for h in hist), default=0)) + 5
     for k in range(q):
         ax = fig.add_subplot(grid[0, k])
         scale = h_ref ** (2 * k)
         truth = t["true_alpha"][k] * scale
-        xs, ys = [], []
-        for h in hist:
-            xs.append(h["step"])
-            ys.append(h["alpha"][k] * scale)
-        if xs:
-            xs.append(last_step)
-            ys.append(ys[-1])
-            ax.step(xs, ys, where="post", color=EGO_COLOR, lw=1.6, label="learned")
+        xs = [0] + [h["binding_step"] for h in hist] + [last]
+        ys = [float("nan")] + [h["alpha"][k] * scale for h in hist]
+        ys.append(ys[-1])
+        ax.step(xs, ys, where="post", color=EGO_COLOR, lw=1.8, label="learned")
         ax.axhline(truth, color=TRUTH_COLOR, ls="--", lw=1.4, label="ground truth")
-        conv = [h["step"] for h in hist if h["converged"]]
-        if conv:
-            ax.axvline(conv[0], color="k", ls=":", lw=0.8)
-            ax.text(conv[0], ax.get_ylim()[1], f" converged\n step {conv[0]}", va="top", fontsize=7)
-        ax.set_xlim(0, last_step)
-        ax.set_xlabel("steps since the target's row first binds (0.01 s)")
+        if hist:
+            ax.axvspan(0, hist[0]["binding_step"], color=SLOW_COLOR, alpha=0.15, lw=0)
+        if steps:
+            ax.axvline(steps, color="k", ls=":", lw=0.9)
+        span = max(abs(truth), 1e-3)
+        ax.set_ylim(truth - 0.6 * span, truth + 0.6 * span)
+        ax.ticklabel_format(useOffset=False, axis="y")
+        ax.set_xlim(0, last)
+        ax.set_xlabel("binding steps of the target (0.01 s each)")
         ax.set_title(f"alpha_{k + 1} h_ref^{2 * k}  [1/s]" if k else "alpha_1  [1/s]", fontsize=9)
         if k == 0:
             ax.legend(fontsize=7, loc="lower right")
     fig.suptitle(
-        f"Experiment 1: learned driving style of the target (trial {t['trial']}, {t['kind']}, "
-        f"normalised weights, h_ref = {h_ref:g} m²)",
-        fontsize=10,
+        f"Experiment 1: learned style of the target, trial {t['trial']} ({t['kind']}), normalised "
+        f"weights (h_ref = {h_ref:g} m²); grey: no estimate yet (q + 1 samples needed), dotted: "
+        f"converged after {steps} steps",
+        fontsize=9,
     )
     trials = p["trials"]
-    ax = fig.add_subplot(grid[1, : max(1, q // 2 + 1)])
     idx = [tr["trial"] for tr in trials]
-    ax.bar(idx, [tr["binding_steps_to_convergence"] or 0 for tr in trials], color=EGO_COLOR,
-           label="binding steps")  # fmt: skip
-    ax.plot(idx, [tr["steps_to_convergence"] or 0 for tr in trials], "o", ms=3, color="k",
-            label="control steps (incl. braking at a_min)")  # fmt: skip
+    ax = fig.add_subplot(grid[1, : max(1, q // 2 + 1)])
+    ax.bar(
+        idx,
+        [tr["binding_steps_to_convergence"] or 0 for tr in trials],
+        color=EGO_COLOR,
+        label="binding steps",
+    )
+    ax.plot(
+        idx,
+        [tr["steps_to_convergence"] or 0 for tr in trials],
+        "o",
+        ms=3,
+        color="k",
+        label="all steps since the first binding one",
+    )
     ax.axhline(10, color=TRUTH_COLOR, ls="--", lw=1.2, label="paper: 10 steps")
     ax.set_yscale("log")
     ax.set_xlabel("trial")
@@ -575,8 +662,7 @@ def _distance_axes(ax, rows, key, r_safe, cmap, label_fmt, style=None):
     for r in rows:
         ser = r["distance_series"]
         ls = style(r) if style else "-"
-        ax.plot(ser["t"], ser["distance_m"], ls, color=cmap(norm(r[key])), lw=1.4,
-                label=label_fmt(r))  # fmt: skip
+        ax.plot(ser["t"], ser["distance_m"], ls, color=cmap(norm(r[key])), lw=1.4, label=label_fmt(r))
     ax.axhline(r_safe, color="k", ls="--", lw=1.2, label="R_safe")
     ax.set_ylim(0, None)
     ax.set_xlabel("time [s]")
@@ -587,16 +673,23 @@ def _fig_classic(plt, c: dict[str, Any], out: Path) -> str:
     r_safe = c["yardstick"]["r_safe_m"]
     fig, axes = plt.subplots(2, 1, figsize=(8, 7.5))
     cmap = plt.get_cmap("viridis")
-    _distance_axes(axes[0], c["linear"], "gamma", r_safe, cmap,
-                   lambda r: f"gamma = {r['gamma']:g}: {r['order']}")  # fmt: skip
+    _distance_axes(
+        axes[0], c["linear"], "gamma", r_safe, cmap, lambda r: f"gamma = {r['gamma']:g}: {r['order']}"
+    )
     axes[0].set_title("Classic CBF kappa = gamma h, merger kappa = 0.2 h: different parameters")
     axes[0].legend(fontsize=7, ncol=2)
     pick = [g for g in (0.12, 0.15, 0.25, 1.0) if any(r["gamma"] == g for r in c["linear"])]
     rows = [r for r in c["linear"] + c["cubic_normalised"] if r["gamma"] in pick]
     cmap2 = plt.get_cmap("plasma")
-    _distance_axes(axes[1], rows, "gamma", r_safe, cmap2,
-                   lambda r: f"{'h^3' if 'h^3' in r['form'] else 'h'}, gamma = {r['gamma']:g}: {r['order']}",
-                   style=lambda r: "--" if "h^3" in r["form"] else "-")  # fmt: skip
+    _distance_axes(
+        axes[1],
+        rows,
+        "gamma",
+        r_safe,
+        cmap2,
+        lambda r: f"{'h^3' if 'h^3' in r['form'] else 'h'}, gamma = {r['gamma']:g}: {r['order']}",
+        style=lambda r: "--" if "h^3" in r["form"] else "-",
+    )
     axes[1].set_title("Different orders: gamma h (solid) vs gamma h^3 normalised at 30 m (dashed)")
     axes[1].legend(fontsize=7, ncol=2)
     fig.tight_layout()
@@ -607,24 +700,38 @@ def _fig_weighting(plt, w: dict[str, Any], out: Path) -> str:
     r_safe = w["yardstick"]["r_safe_m"]
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), gridspec_kw={"width_ratios": [1.6, 1.0]})
     cmap = plt.get_cmap("coolwarm")
-    _distance_axes(axes[0], w["normalised"], "w", r_safe, cmap,
-                   lambda r: f"w = {r['w']:g}: {r['order']}")  # fmt: skip
+    _distance_axes(axes[0], w["normalised"], "w", r_safe, cmap, lambda r: f"w = {r['w']:g}: {r['order']}")
     axes[0].set_title("P-CBF H = [h, h^3], weights (1 - w, w) on the normalised basis")
     axes[0].legend(fontsize=6.5, ncol=2)
     ax = axes[1]
     rows = w["normalised"]
-    for order, marker, color in (("front", "o", EGO_COLOR), ("behind", "s", MERGER_COLOR),
-                                 ("deadlock", "x", "k")):  # fmt: skip
+    for order, marker, color in (
+        ("front", "o", EGO_COLOR),
+        ("behind", "s", MERGER_COLOR),
+        ("deadlock", "x", "k"),
+    ):
         sel = [r for r in rows if r["order"] == order and r["ego_pass_s"] is not None]
         if sel:
-            ax.plot([r["w"] for r in sel], [r["ego_pass_s"] for r in sel], marker, color=color,
-                    label=f"ego merges {order}")  # fmt: skip
-    ax.plot([r["w"] for r in rows], [r["other_pass_s"] for r in rows], "--", color=SLOW_COLOR,
-            lw=1, label="merger passes")  # fmt: skip
+            ax.plot(
+                [r["w"] for r in sel],
+                [r["ego_pass_s"] for r in sel],
+                marker,
+                color=color,
+                label=f"ego merges {order}",
+            )
+    ax.plot(
+        [r["w"] for r in rows],
+        [r["other_pass_s"] for r in rows],
+        "--",
+        color=SLOW_COLOR,
+        lw=1,
+        label="merger passes",
+    )
     for f in w["flips"]:
         ax.axvspan(f["from"], f["to"], color=NEGOTIATION_COLOR, alpha=0.15)
-        ax.text(0.5 * (f["from"] + f["to"]), ax.get_ylim()[1], "order\nflips", ha="center", va="top",
-                fontsize=7)  # fmt: skip
+        ax.text(
+            0.5 * (f["from"] + f["to"]), ax.get_ylim()[1], "order\nflips", ha="center", va="top", fontsize=7
+        )
     ax.set_xlabel("weight w on h^3")
     ax.set_ylabel("time to pass the merge point [s]")
     ax.set_title("Ego pass time against the weighting")
@@ -634,8 +741,7 @@ def _fig_weighting(plt, w: dict[str, Any], out: Path) -> str:
 
 
 def _fig_loop(plt, lp: dict[str, Any], out: Path) -> str:
-    fig, axes = plt.subplots(3, 1, figsize=(9, 6.5), gridspec_kw={"height_ratios": [1, 1, 1.6]},
-                             sharex=True)  # fmt: skip
+    fig, axes = plt.subplots(3, 1, figsize=(9, 6.5), gridspec_kw={"height_ratios": [1, 1, 1.6]}, sharex=True)
     runs = (("without prediction", lp["without"]), ("with prediction", lp["with"]))
     for ax, (label, r) in zip(axes[:2], runs, strict=True):
         neg = r["negotiation"]

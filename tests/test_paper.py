@@ -1,0 +1,182 @@
+"""The paper's experiments (``sumo-pcbf paper``): the scenarios, the style definitions, and a fast SUMO
+subset that asserts the paper's qualitative claims and thresholds (the full suite is the command)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from sumo_pcbf.experiments import paper as P
+from sumo_pcbf.pcbf import kappa, validate_alpha
+from sumo_pcbf.scenario import load_scenario
+
+SCENARIOS = ("prediction.toml", "two_car.toml", "in_the_loop.toml")
+
+
+# -- SUMO-free --------------------------------------------------------------------------------
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_paper_scenarios_load_at_the_papers_step(name):
+    sc = load_scenario(P.scenario_path(name))
+    assert sc.simulation.step_length_s == 0.01  # "10 steps = 0.1 s"
+    assert sc.network.net_file.name == "merge_1lane.net.xml"
+    assert sc.demand.route_file is not None and sc.demand.route_file.exists()
+    assert sc.nominal.keep_headway is False  # pure cruise, as in the paper
+    assert sc.control.penetration == 0.0 and sc.control.vehicle_styles  # scripted cars only
+    assert sc.adaptive.reference_gap_m == 30.0
+
+
+def test_weighted_alpha_has_the_same_strength_at_the_reference_gap():
+    h_ref = 800.0
+    for w in np.linspace(0.0, 1.0, 11):
+        alpha = P.weighted_alpha(0.15, [1.0 - w, w], h_ref)
+        validate_alpha(alpha)
+        assert float(kappa(alpha, h_ref)) == pytest.approx(0.15 * h_ref, rel=1e-12)
+    # All on h^3: kappa = gamma0 h_ref (h / h_ref)^3.
+    alpha = P.weighted_alpha(0.2, [0.0, 1.0], h_ref)
+    assert float(kappa(alpha, 2 * h_ref)) == pytest.approx(0.2 * h_ref * 8, rel=1e-12)
+
+
+def test_prediction_styles_are_reproducible_and_include_the_special_cases():
+    a = P.prediction_styles(800.0)
+    b = P.prediction_styles(800.0)
+    assert a == b and len(a) == P.PAPER["trials"]
+    kinds = [s["kind"] for s in a]
+    assert kinds.count("gamma*h") >= 1 and kinds.count("h^3") >= 1 and kinds.count("q=3") >= 1
+    for s in a:
+        validate_alpha(s["alpha"])
+        assert len(s["alpha"]) == 3 and sum(s["weights"]) == pytest.approx(1.0)
+        if s["kind"] == "gamma*h":
+            assert s["alpha"][1:] == [0.0, 0.0]
+        if s["kind"] == "h^3":
+            assert s["alpha"][0] == 0.0 and s["alpha"][2] == 0.0
+        if s["kind"] == "q=3":
+            assert all(x > 0 for x in s["alpha"])
+    assert {P.prediction_styles(800.0)[k]["kind"] for k in P.QUICK_TRIALS} == {"gamma*h", "h^3", "q=3"}
+
+
+def test_segments_join_short_gaps_and_flips_name_the_change():
+    t = np.round(np.arange(0, 1.0, 0.01), 2)
+    mask = np.zeros(t.size, bool)
+    mask[10:20] = True
+    mask[21:30:2] = True  # chatter: every other step, joined
+    mask[60:62] = True
+    assert P._segments(t, mask) == [[0.1, 0.29], [0.6, 0.61]]
+    rows = [{"w": 0.0, "order": "behind"}, {"w": 0.5, "order": "behind"}, {"w": 1.0, "order": "front"}]
+    assert P._flips(rows, "w") == [{"from": 0.5, "to": 1.0, "orders": ["behind", "front"]}]
+
+
+def test_cli_parses_the_paper_command():
+    from sumo_pcbf.cli import build_parser
+
+    args = build_parser().parse_args(["paper"])
+    assert args.out == "runs/paper" and args.only is None
+    args = build_parser().parse_args(["paper", "--out", "x", "--only", "loop"])
+    assert args.out == "x" and args.only == "loop"
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(["paper", "--only", "nope"])
+
+
+def test_run_paper_refuses_an_unknown_experiment(tmp_path):
+    with pytest.raises(ValueError, match="only must be one of"):
+        P.run_paper(tmp_path, only="nope")
+
+
+# -- the fast SUMO subset ---------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory):
+    out = tmp_path_factory.mktemp("paper")
+    doc = P.run_paper(out, quick=True, figures=False)
+    return out, doc
+
+
+@pytest.mark.sumo
+def test_quick_suite_writes_json_and_report(quick):
+    out, doc = quick
+    saved = json.loads((out / "paper.json").read_text())
+    assert saved["experiments"] == list(P.EXPERIMENTS)
+    assert {c["claim"] for c in saved["claims"]} == {c["claim"] for c in doc["claims"]}
+    report = (out / "report.md").read_text()
+    assert "| claim | paper | ours |" in report
+    for number in ("6.32e-06", "39.6 %", "10.1 %", "16.1 %"):
+        assert number in report
+
+
+@pytest.mark.sumo
+def test_prediction_meets_the_papers_thresholds(quick):
+    p = quick[1]["prediction"]
+    assert p["n_converged"] == p["n_trials"] == len(P.QUICK_TRIALS)
+    assert p["rmse"]["mean"] <= P.PAPER["rmse_mean"]
+    assert p["rmse"]["max"] <= P.PAPER["rmse_mean"]  # the worst trial too
+    assert p["binding_steps"]["median"] <= P.PAPER["converge_steps"]
+    assert {t["kind"] for t in p["trials"]} == {"gamma*h", "h^3", "q=3"}
+    for t in p["trials"]:
+        assert t["final_converged"]
+        assert t["steps_to_convergence"] >= t["binding_steps_to_convergence"] >= 5  # q + 1 first
+
+
+@pytest.mark.sumo
+def test_merge_order_flips_with_gamma(quick):
+    c = quick[1]["classic"]
+    orders = {r["gamma"]: r["order"] for r in c["linear"]}
+    assert orders == {0.15: "behind", 0.5: "front"}
+    front = next(r for r in c["linear"] if r["order"] == "front")
+    behind = next(r for r in c["linear"] if r["order"] == "behind")
+    assert front["ego_pass_s"] < front["other_pass_s"] and behind["ego_pass_s"] > behind["other_pass_s"]
+    for r in c["linear"]:
+        assert r["min_distance_m"] >= r["safety"]["r_safe_m"]
+
+
+@pytest.mark.sumo
+def test_merge_order_flips_with_the_weighting_and_spreads_wider_than_the_order(quick):
+    w = quick[1]["weighting"]
+    rows = {r["w"]: r for r in w["normalised"]}
+    assert rows[0.0]["order"] == "behind" and rows[1.0]["order"] == "front"
+    assert w["flips"]
+    # An intermediate weighting behaves like neither pure form: the ego yields longest.
+    assert rows[0.3]["ego_pass_s"] > max(rows[0.0]["ego_pass_s"], rows[1.0]["ego_pass_s"])
+    assert w["spread_weighting"]["ego_pass_spread_s"] > w["spread_order_alone"]["ego_pass_spread_s"]
+
+
+@pytest.mark.sumo
+def test_prediction_in_the_loop_lets_both_pass_sooner(quick):
+    lp = quick[1]["loop"]
+    r = lp["result"]
+    assert r["order_without"] == "behind" and r["order_with"] == "front"
+    assert r["ego_reduction_pct"] > 0 and r["merger_reduction_pct"] > 0 and r["task_reduction_pct"] > 0
+    # The ego predicted before it negotiated, from the merger's interaction with the slow car.
+    w = lp["with"]
+    assert w["ego_estimate_converged_s"] < w["negotiation"]["interval_s"][0]
+    assert w["negotiation"]["merger_slow_binding"]
+    assert w["ego_estimate_of_merger"][0] == pytest.approx(lp["styles"]["conservative"][0], rel=1e-9)
+    assert lp["without"]["ego_estimate_converged_s"] is None
+
+
+@pytest.mark.sumo
+def test_every_run_is_collision_free_with_h_nonnegative(quick):
+    doc = quick[1]
+    for name in P.EXPERIMENTS:
+        s = doc[name]["safety"]
+        assert s["runs"] > 0
+        assert s["collisions"] == 0, name
+        assert s["violating_steps"] == 0 and s["safe_set_violations"] == 0, name
+        assert s["min_h_controlled_m2"] >= 0, name
+        assert s["min_h_mixed_m2"] is None or s["min_h_mixed_m2"] >= 0, name
+    assert next(c for c in doc["claims"] if c["claim"].startswith("Safety"))["holds"]
+
+
+@pytest.mark.sumo
+def test_figures_are_written(quick, tmp_path):
+    pytest.importorskip("matplotlib")
+    from sumo_pcbf.experiments.paper_report import write_figures
+
+    names = write_figures(quick[1], tmp_path)
+    assert names == [
+        "prediction_alpha.png",
+        "classic_distance.png",
+        "weighting_distance.png",
+        "loop_timeline.png",
+    ]
+    for name in names:
+        assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
