@@ -126,8 +126,10 @@ class _Registry:
             ("accel", np.float64, 2.6),
             ("decel", np.float64, 4.5),
             ("lc_mode", np.int64, -1),
-            ("prev_speed", np.float64, np.nan),
-            ("prev_seen", np.int64, -1),
+            ("speed_now", np.float64, np.nan),
+            ("seen_step", np.int64, -1),
+            ("prev_pos", np.intp, -1),
+            ("prev_pos_step", np.int64, -1),
         ):
             arr = np.full(cap, fill, dtype=dtype)
             if self.cap:
@@ -512,8 +514,6 @@ class PcbfController:
             alpha=np.where(for_est[:, None], alpha, np.nan),
         )
         self.step_index += 1
-        reg.prev_speed[uid] = speed
-        reg.prev_seen[uid] = self.step_index
         record = StepRecord(
             time_s=t,
             ids=ids,
@@ -638,9 +638,11 @@ class PcbfController:
             return
         reg = self.registry
         # Realised acceleration of every vehicle still present: (v(t) - v(t-1)) / dt.
-        now_speed = np.full(reg.cap, np.nan)
-        now_speed[uid_now] = speed_now
-        a_real = (now_speed[prev.uid] - prev.speed) / self.dt  # NaN for vehicles gone
+        # Arrays indexed by uid are kept across steps (O(vehicles now), not O(vehicles ever seen)).
+        reg.speed_now[uid_now] = speed_now
+        reg.seen_step[uid_now] = self.step_index
+        here = reg.seen_step[prev.uid] == self.step_index
+        a_real = np.where(here, (reg.speed_now[prev.uid] - prev.speed) / self.dt, np.nan)  # NaN: gone
         p = prev.pairs
         watched = (p.kind == PairKind.MERGE) | (p.kind == PairKind.LANE_CHANGE)
         if self.scenario.estimator.targets == "all":
@@ -696,11 +698,11 @@ class PcbfController:
             # One record per pair whose estimate changed, kept as arrays (names resolved at the end).
             up = report.updated_slots
             tgt_uid = self.estimator._target[up]
-            pos = np.full(reg.cap, -1, dtype=np.intp)
-            pos[prev.uid] = np.arange(prev.uid.size)
+            reg.prev_pos[prev.uid] = np.arange(prev.uid.size)
+            reg.prev_pos_step[prev.uid] = self.step_index
             true_alpha = np.full((up.size, self.q), np.nan)
-            has = reg.controlled[tgt_uid] & (pos[tgt_uid] >= 0)
-            true_alpha[has] = prev.alpha[pos[tgt_uid[has]]]
+            has = reg.controlled[tgt_uid] & (reg.prev_pos_step[tgt_uid] == self.step_index)
+            true_alpha[has] = prev.alpha[reg.prev_pos[tgt_uid[has]]]
             self.estimate_log.append(
                 (
                     np.full(up.size, t - self.dt),
