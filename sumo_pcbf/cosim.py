@@ -76,7 +76,10 @@ def assignment(seed: int, vehicle_id: str) -> tuple[float, float]:
 
 @dataclass
 class StepRecord:
-    """What one control step saw and did (arrays over the vehicles present at that step)."""
+    """What one control step saw and did (arrays over the vehicles present at that step).
+
+    The ``pair_*`` arrays are filled only when the controller has an ``on_step`` callback.
+    """
 
     time_s: float
     ids: list[str]
@@ -232,6 +235,7 @@ class PcbfController:
         }
         self.registry = _Registry()
         self.registry.ensure(64)
+        self._last_count = 0
         self.prev: _Previous | None = None
         self.step_index = 0
         self.estimate_log: list[tuple[np.ndarray, ...]] = []
@@ -310,12 +314,33 @@ class PcbfController:
         r = self.r_safe + np.maximum(0.0, 0.5 * (length[ego] + length[other]) - REFERENCE_LENGTH_M)
         return x_i, x_j, r
 
+    def _vehicles_by_lane(self, sim: ModuleType) -> tuple[list[str], IntArray]:
+        """All vehicles on the network and their lane indices.
+
+        With more vehicles than lanes, one ``lane.getLastStepVehicleIDs`` call per lane gives both at
+        once (lanes x 1 call instead of vehicles x 2: the ID list and every ``getLaneID``); with
+        fewer, the per-vehicle way is cheaper. Vehicles not on a lane (teleporting) are in neither.
+        """
+        lane_ids = self.table.lane_ids
+        if self._last_count > len(lane_ids):
+            per_lane = list(map(sim.lane.getLastStepVehicleIDs, lane_ids))
+            counts = np.fromiter(map(len, per_lane), dtype=np.intp, count=len(per_lane))
+            ids = [vid for group in per_lane for vid in group]
+            lane = np.repeat(np.arange(len(lane_ids), dtype=np.intp), counts)
+            if len(set(ids)) == len(ids):  # a continuous lane change lists a vehicle twice
+                self._last_count = len(ids)
+                return ids, lane
+        ids = list(sim.vehicle.getIDList())
+        lane = self.table.index_of(list(map(sim.vehicle.getLaneID, ids)))
+        self._last_count = len(ids)
+        return ids, lane
+
     # -- the step ----------------------------------------------------------------------------
     def step(self, sim: ModuleType) -> StepRecord:
         """Read the state, run the pipeline, write the accelerations (before ``simulationStep``)."""
         V = sim.vehicle
         t = float(sim.simulation.getTime())
-        ids = list(V.getIDList())
+        ids, lane = self._vehicles_by_lane(sim)
         n = len(ids)
         uid = self._register(sim, ids)
         self._uid_now = uid
@@ -323,7 +348,6 @@ class PcbfController:
         # One getter per vehicle and variable is the fastest read libsumo offers (subscriptions
         # cost more per step); map() keeps the loop in C.
         speed = np.fromiter(map(V.getSpeed, ids), dtype=np.float64, count=n)
-        lane = self.table.index_of(list(map(V.getLaneID, ids)))
         lanepos = np.fromiter(map(V.getLanePosition, ids), dtype=np.float64, count=n)
         known = lane >= 0
         front = np.zeros((n, 2))
@@ -458,10 +482,11 @@ class PcbfController:
                     self.follow_speed_gain * speed[k]
                 )
                 a_nom[end] = np.minimum(a_nom[end], np.clip(a_end, self.a_min, self.nominal_accel))
-            problem = FilterProblem.build(
+            # Built directly: every array already has its shape and dtype (build() would check).
+            problem = FilterProblem(
                 a_nom,
-                self.a_min,
-                self.a_max,
+                np.full(ci.size, self.a_min),
+                np.full(ci.size, self.a_max),
                 np.concatenate(row_veh) if row_veh else np.zeros(0, np.intp),
                 np.concatenate(row_c) if row_c else np.zeros(0),
                 np.concatenate(row_d) if row_d else np.zeros(0),
@@ -514,6 +539,8 @@ class PcbfController:
             alpha=np.where(for_est[:, None], alpha, np.nan),
         )
         self.step_index += 1
+        listening = self.on_step is not None
+        empty_f, empty_i = np.zeros(0), np.zeros(0, np.intp)
         record = StepRecord(
             time_s=t,
             ids=ids,
@@ -529,13 +556,14 @@ class PcbfController:
             status=status_all,
             a_min=self.a_min,
             a_max=self.a_max,
-            pair_h=h_pair[safety],
-            pair_distance=dist[safety],
-            pair_r=r[safety],
-            pair_ego=pairs.ego[safety],
-            pair_other=pairs.other[safety],
-            pair_both_controlled=both[safety],
-            pair_kind=pairs.kind[safety],
+            # The pair arrays serve on_step callbacks only: skip the copies when nobody listens.
+            pair_h=h_pair[safety] if listening else empty_f,
+            pair_distance=dist[safety] if listening else empty_f,
+            pair_r=r[safety] if listening else empty_f,
+            pair_ego=pairs.ego[safety] if listening else empty_i,
+            pair_other=pairs.other[safety] if listening else empty_i,
+            pair_both_controlled=both[safety] if listening else np.zeros(0, bool),
+            pair_kind=pairs.kind[safety] if listening else np.zeros(0, np.int8),
             alpha=alpha,
             filter_result=result,
         )
