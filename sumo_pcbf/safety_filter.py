@@ -490,11 +490,19 @@ class OsqpFilter:
             # Escalate when a solve used slack: the L1 penalty may have been below a multiplier
             # (near-parallel planar rows can have large ones). A 10x penalty, warm started, up to
             # three times; a solve that then fails to converge is dropped for the last good one.
-            # Truly infeasible rows keep their slack and are RELAXED.
+            # Truly infeasible rows keep their slack and are RELAXED: in 1-D the closed form tells
+            # which vehicles are infeasible, so only slack on a feasible one escalates.
+            feasible_1d = None
+            if dim == 1:
+                feasible_1d = ExactFilter().solve(problem).status == FilterStatus.OPTIMAL
             for _ in range(3):
                 if res.info.status_val != osqp.SolverStatus.OSQP_SOLVED:
                     break
-                if not np.any(x[n_a:][slot] > self.row_tol):
+                used = np.zeros(n, dtype=bool)
+                used[veh[x[n_a:][slot] > self.row_tol]] = True
+                if feasible_1d is not None:
+                    used &= feasible_1d
+                if not np.any(used):
                     break
                 q[n_a:] = rho * 10.0
                 self._solver.update(q=q)
