@@ -27,7 +27,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from ..errors import ScenarioError, SimulationError
+from ..errors import ScenarioError
 from .sweep import PLAN_FILE, RESULTS_FILE, RUNS_DIR, SweepError, collect_results
 
 __all__ = [
@@ -733,20 +733,9 @@ def report_command(args: argparse.Namespace) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m sumo_pcbf.experiments.study_report DIR``: ``sumo-pcbf report`` on its own."""
-    parser = argparse.ArgumentParser(prog="sumo-pcbf report", description="Write the report of a sweep.")
-    add_report_arguments(parser)
-    try:
-        args = parser.parse_args(argv)
-    except SystemExit as exc:
-        return 2 if exc.code not in (0, None) else 0
-    try:
-        return report_command(args)
-    except ScenarioError as exc:
-        print("sumo-pcbf: error: " + " ".join(str(exc).split()), file=sys.stderr)
-        return 2
-    except SimulationError as exc:
-        print("sumo-pcbf: error: " + " ".join(str(exc).split()), file=sys.stderr)
-        return 1
+    from ..cli import main as cli_main
+
+    return cli_main(["report", *(sys.argv[1:] if argv is None else argv)])
 
 
 if __name__ == "__main__":

@@ -1169,23 +1169,9 @@ def sweep_command(args: argparse.Namespace) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m sumo_pcbf.experiments.sweep``: the ``sumo-pcbf sweep`` command on its own."""
-    parser = argparse.ArgumentParser(prog="sumo-pcbf sweep", description="Run a sweep of scenarios.")
-    add_sweep_arguments(parser)
-    try:
-        args = parser.parse_args(argv)
-    except SystemExit as exc:
-        return 2 if exc.code not in (0, None) else 0
-    try:
-        return sweep_command(args)
-    except ScenarioError as exc:
-        print("sumo-pcbf: error: " + " ".join(str(exc).split()), file=sys.stderr)
-        return 2
-    except SimulationError as exc:
-        print("sumo-pcbf: error: " + " ".join(str(exc).split()), file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        print("sumo-pcbf: interrupted; run the same command again to resume", file=sys.stderr)
-        return 130
+    from ..cli import main as cli_main
+
+    return cli_main(["sweep", *(sys.argv[1:] if argv is None else argv)])
 
 
 if __name__ == "__main__":
