@@ -492,9 +492,8 @@ class OsqpFilter:
             # three times; a solve that then fails to converge is dropped for the last good one.
             # Truly infeasible rows keep their slack and are RELAXED: in 1-D the closed form tells
             # which vehicles are infeasible, so only slack on a feasible one escalates.
-            feasible_1d = None
-            if dim == 1:
-                feasible_1d = ExactFilter().solve(problem).status == FilterStatus.OPTIMAL
+            closed_form = ExactFilter().solve(problem) if dim == 1 else None
+            feasible_1d = None if closed_form is None else closed_form.status == FilterStatus.OPTIMAL
             for _ in range(3):
                 if res.info.status_val != osqp.SolverStatus.OSQP_SOLVED:
                     break
@@ -537,7 +536,7 @@ class OsqpFilter:
         if np.any(fail):
             if dim == 1 and not np.all(broken[fail]):
                 # OSQP did not give a trustworthy answer for these vehicles: the closed form does.
-                exact = ExactFilter().solve(problem).accel
+                exact = closed_form.accel
                 fb = np.where(broken, problem.fallback_accel(), exact)
             else:
                 fb = problem.fallback_accel()
