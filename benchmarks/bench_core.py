@@ -7,10 +7,10 @@ vehicle-step [us] of: building the rows, the exact filter, the OSQP filter (set 
 place), and an estimator update with one established (observer, target) pair per vehicle fed an
 exact binding sample: ``est.lrn`` while the pairs are still learning (the sample is rotated into the
 fit), ``est.cnv`` once they converged (frozen estimates that the sample only monitors).
-``|osqp-ex|`` is the largest difference between the two backends over vehicles both solve as
-OPTIMAL (random rows make some vehicles infeasible; their fallbacks differ by design). Timings are
-medians over ``--repeat`` steps after a warm-up; the machine is noisy, so compare figures from one
-run.
+``|osqp-ex|`` is the largest difference between the two backends over all vehicles and
+``stat!=`` the number of vehicles whose status differs (both apply one infeasibility policy, so it
+should be 0; random rows make some vehicles infeasible, ``infeas.``). Timings are medians over
+``--repeat`` steps after a warm-up; the machine is noisy, so compare figures from one run.
 """
 
 from __future__ import annotations
@@ -97,8 +97,8 @@ def bench(n: int, repeat: int, osqp_repeat: int, seed: int = 0) -> dict[str, flo
         "osqp": median_us(lambda: osqp_filter.solve(problem), osqp_repeat) / n,
     }
     ex, qp = exact.solve(problem), osqp_filter.solve(problem)
-    both_optimal = (ex.status == 0) & (qp.status == 0)
-    out["osqp_max_diff"] = float(np.max(np.abs(ex.accel - qp.accel)[both_optimal], initial=0.0))
+    out["osqp_max_diff"] = float(np.max(np.abs(ex.accel - qp.accel), initial=0.0))
+    out["status_mismatch"] = float(np.count_nonzero(ex.status != qp.status))
     out["infeasible_share"] = float(np.mean(ex.status != 0))
     return out
 
@@ -113,7 +113,8 @@ def main() -> None:
     print("us per vehicle-step (median); rows: 1-8 per vehicle")
     header = (
         f"{'N':>6} {'rows/veh':>8} {'rows':>7} {'exact':>7} {'est.lrn':>8} {'est.cnv':>8} "
-        f"{'ex+lrn':>7} {'ex+cnv':>7} {'osqp':>8} {'osqp/ex':>8} {'|osqp-ex|':>10} {'infeas.':>8}"
+        f"{'ex+lrn':>7} {'ex+cnv':>7} {'osqp':>8} {'osqp/ex':>8} {'|osqp-ex|':>10} "
+        f"{'stat!=':>6} {'infeas.':>8}"
     )
     print(header)
     for n in args.sizes:
@@ -123,7 +124,7 @@ def main() -> None:
             f"{r['est_learning']:>8.3f} {r['est_converged']:>8.3f} "
             f"{r['exact'] + r['est_learning']:>7.3f} {r['exact'] + r['est_converged']:>7.3f} "
             f"{r['osqp']:>8.2f} {r['osqp'] / r['exact']:>8.0f} "
-            f"{r['osqp_max_diff']:>10.1e} {r['infeasible_share']:>8.1%}"
+            f"{r['osqp_max_diff']:>10.1e} {r['status_mismatch']:>6.0f} {r['infeasible_share']:>8.1%}"
         )
 
 

@@ -55,14 +55,25 @@ def _network(args: argparse.Namespace) -> int:
 
 
 def _check(args: argparse.Namespace) -> int:
-    from .scenario import load_scenario
+    from .scenario import describe_scenario, load_scenario
 
-    scenario = load_scenario(args.scenario, args.set)
+    scenario = load_scenario(args.scenario, args.set, sumocfg=args.sumocfg)
     print(
         f"{args.scenario or 'default scenario'}: ok "
         f"({scenario.name}, controller {scenario.control.controller})"
     )
+    print("\n".join("  " + line for line in describe_scenario(scenario)))
     return EXIT_OK
+
+
+WARN_FIGURES = (
+    "collisions",
+    "safe_set_violations",
+    "safe_set_violations_mixed",
+    "red_light_violations",
+    "emergency_stops",
+)
+"""Figures that make the terminal summary print a WARNING line when they are not zero."""
 
 
 def _summary_lines(summary: dict) -> list[str]:
@@ -72,14 +83,26 @@ def _summary_lines(summary: dict) -> list[str]:
             value = f"{value:.3f}"
         return f"  {key:<28} {value}{(' ' + unit) if unit else ''}"
 
-    return [
+    unsafe = [key for key in WARN_FIGURES if summary.get(key)]
+    status = summary["status"]
+    lines = [
         f"{summary['scenario']}: {summary['controller']}, seed {summary['seed']}, "
-        f"{summary['duration_s']:g} s at {summary['step_length_s']:g} s steps ({summary['status']})",
+        f"{summary['duration_s']:g} s at {summary['step_length_s']:g} s steps ({status})",
+    ]
+    if unsafe:
+        lines.append(
+            "  WARNING: " + ", ".join(f"{summary[key]} {key}" for key in unsafe) + " (see summary.json)"
+        )
+    return [
+        *lines,
         fmt("vehicles_inserted"),
         fmt("cavs_inserted"),
         fmt("collisions"),
         fmt("safe_set_violations"),
         fmt("safe_set_violations_mixed"),
+        fmt("unsafe_entry_pair_steps"),
+        fmt("red_light_violations"),
+        fmt("emergency_stops"),
         fmt("infeasible_steps"),
         fmt("interventions"),
         fmt("min_pair_distance_m", "m") + f"  (R_safe {summary['r_safe_m']} m)",
@@ -98,7 +121,7 @@ def _run(args: argparse.Namespace) -> int:
     requirements = [parse_requirement(text) for text in args.require]
     # Refuse a requirement on a figure the summary never has before spending a run on it.
     validate_names(requirements, set(SUMMARY_NUMBERS))
-    scenario = load_scenario(args.scenario, args.set)
+    scenario = load_scenario(args.scenario, args.set, sumocfg=args.sumocfg)
     out = Path(args.out) if args.out else Path("runs") / scenario.name
     try:
         result = run(scenario, out_dir=out, seed=args.seed, gui=args.gui)
@@ -121,6 +144,13 @@ def _run(args: argparse.Namespace) -> int:
     return EXIT_REQUIREMENT if failed else EXIT_OK
 
 
+_SUMOCFG_HELP = (
+    "a SUMO configuration (.sumocfg) to run as it is: its net, route and additional files, step "
+    "length, begin/end, teleporting and further options, with the scenario's control settings "
+    "(network.sumocfg, relative to the working directory; --set still beats it)"
+)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
     parser = argparse.ArgumentParser(
@@ -135,6 +165,7 @@ def build_parser() -> argparse.ArgumentParser:
         "scenario", nargs="?", default=None, help="scenario TOML file (default: scenarios/onramp.toml)"
     )
     run.add_argument("--out", metavar="DIR", help="output folder (default: runs/<scenario name>)")
+    run.add_argument("--sumocfg", metavar="FILE", help=_SUMOCFG_HELP)
     run.add_argument("--seed", type=int, default=None, help="override simulation.seed")
     run.add_argument(
         "--set",
@@ -157,6 +188,7 @@ def build_parser() -> argparse.ArgumentParser:
     check = commands.add_parser("check", help="validate a scenario without running it")
     check.add_argument("scenario", nargs="?", default=None)
     check.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    check.add_argument("--sumocfg", metavar="FILE", help=_SUMOCFG_HELP)
     check.set_defaults(handler=_check)
 
     demo = commands.add_parser("demo", help="SUMO-free demo of the filter and the estimator (car following)")

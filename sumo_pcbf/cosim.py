@@ -1,31 +1,43 @@
-"""One step of the co-simulation, as arrays over all vehicles.
+"""One step of the co-simulation, as a pipeline of stages over arrays of all vehicles.
 
-Data flows one way through a step (``PcbfController.step``)::
+    observe   SUMO -> Snapshot          ids, lanes, SUMO's own positions/headings, speeds, route needs
+    pairs     Snapshot -> ConflictPairs leaders along each route, merge partners, lane-change targets
+    estimate  last step's samples -> the style estimator
+    styles    estimates -> alpha of every controlled vehicle (assigned, or the adaptive rule)
+    rows      P-CBF rows of the pairs, stop rows (red lights, closed links, ends of lanes to leave)
+    nominal   cruise + time gap to the vehicle (or stop point) ahead
+    filter    one batched call for every controlled vehicle
+    actuate   accelerations and lane-change modes -> SUMO
+    audit     every vehicle pair from SUMO's geometry (:mod:`sumo_pcbf.audit`)
 
-    SUMO state --> arrays (ids, speed, lane, lane position -> centre, velocity, heading)
-               --> conflict pairs (same-line leader/follower, merge partners, lane-change targets)
-               --> estimator update (last step's samples of every observed target)
-               --> styles (assigned, or chosen by the adaptive rule from converged estimates)
-               --> P-CBF rows --> one batched filter call --> accelerations --> SUMO
+Only observe and actuate touch SUMO (:mod:`sumo_pcbf.sumo.observe`); the controller is handed the
+API module (``libsumo`` or ``traci``), so the same code runs in :func:`sumo_pcbf.runner.run`, in a
+user's TraCI loop (:class:`sumo_pcbf.sumo.listener.PcbfStepListener`) and in sumo-gui.
 
-The controller never imports SUMO: it is handed the API module (``libsumo`` or ``traci``), so the
-same code runs in :func:`sumo_pcbf.runner.run`, in a user's TraCI loop
-(:class:`sumo_pcbf.sumo.listener.PcbfStepListener`) and in sumo-gui.
+Geometry. Barriers use vehicle *centres* ``front - L/2 e`` from SUMO's position and angle, and
+``h = ||x_i - x_j||^2 - r^2`` with ``r = R_safe + max(0, (L_i + L_j)/2 - 5 m)`` (``R_safe`` is meant
+for two 5 m cars); the filter's rows add a margin to ``r`` (:func:`row_margin`: what a neighbour's
+braking takes off the distance in one step). Pairs on parallel lanes (lane-change targets) use the
+longitudinal part of ``dx`` only: the neighbour is projected onto the ego's heading.
 
-Geometry. Barriers use vehicle *centres* (SUMO reports the front bumper: centre = front - L/2 e) and
-``h = ||x_i - x_j||^2 - r^2`` with ``r = R_safe + max(0, (L_i + L_j)/2 - 5 m)`` (``R_safe`` is meant for
-two 5 m cars; longer vehicles add their extra half-lengths); the filter's rows add a 1 mm margin to
-``r`` (:data:`ROW_MARGIN_M`), the safety figures do not. Pairs on parallel lanes (lane-change
-targets) use the longitudinal part of ``dx`` only: the neighbour is projected onto the ego's heading.
+Rules of the road. A stop point (a red signal, a yellow one the vehicle can still stop for, the end
+of a lane its route must leave) is an upper-bound row that keeps the vehicle able to stop before it
+(:mod:`sumo_pcbf.stops`), and a standing leader for the nominal controller. Speed mode 32 leaves
+every SUMO clamp off, so the commanded acceleration is realised exactly. Measured with SUMO 1.28:
+the red-light bit (16) stops a vehicle in one step (up to 20 m/s^2), so signals are the
+controller's (the stop row); the right-of-way bit (8) has no effect without the safe-speed bit (1),
+so in a *yield zone* (lanes at and before a junction with a yield link and no signal:
+:class:`~sumo_pcbf.sumo.roadrules.RoadRules`) controlled vehicles run with speed mode 9 (safe speed
+and right of way): SUMO may slow the P-CBF command down there, never speed it up, and crossing
+traffic is resolved by SUMO's junction model as for its own drivers. ``StepRecord.yielding`` says
+which vehicles were in a yield zone.
 
-Nominal controller (documented, SUMO-independent): cruise to the desired speed with a comfortable
-acceleration, ``a_nom = clip(k (v_des - v), -b_comf, a_comf)``, ``v_des`` = lane speed limit times the
-vehicle's speed factor (or a fixed speed).
-
-Lane changes stay with SUMO (lane-change mode 513: strategic changes only, respecting others' gaps).
-A controlled vehicle on a lane it must leave (an acceleration lane) is allowed to change only while
-both target-lane neighbours are at ``h >= 0`` (longitudinally); while the change is pending those
-two are extra rows, and the end of the lane is a standing obstacle row.
+Lane changes stay with SUMO (lane-change mode 513: strategic changes only, respecting others'
+gaps). A controlled vehicle whose route needs a lane change (``getBestLanes``) may change only while
+both target-lane neighbours are at ``h >= 0`` (longitudinally) and their rows admit a comfortable
+acceleration; while the change is pending, the target lane's leader is a leader of the nominal (the
+vehicle falls in behind it instead of waiting at the lane end), and the point where the lane stops
+serving the route is a stop point.
 """
 
 from __future__ import annotations
@@ -40,26 +52,45 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .adaptive import StyleTable, pairwise_rows
+from .audit import AuditInput, SafetyAudit, conflict_mask, near_pairs, pair_radius
 from .estimator import EstimatorConfig, StyleEstimator, style_samples
 from .pairs import ConflictPairs, LaneTable, PairKind, conflict_pairs
-from .pcbf import kappa, pad_alphas, pair_rows
+from .pcbf import pad_alphas, pair_rows
 from .safety_filter import FilterProblem, FilterResult, FilterStatus, make_filter
+from .stops import can_stop, stop_accel_bound
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
+BoolArray = NDArray[np.bool_]
 
 __all__ = ["PcbfController", "StepRecord", "assignment"]
 
 LC_MODE_STRATEGIC = 513  # strategic changes only, respecting the speed/brake gaps of others
 LC_MODE_BLOCKED = 0
 SPEED_MODE_TAKEOVER = 32  # no SUMO clamps: the commanded acceleration is realised exactly
-REFERENCE_LENGTH_M = 5.0
-LANE_END_MARGIN_M = 1.0
+SPEED_MODE_YIELD = 9  # safe speed + right of way: SUMO may slow the command down, never speed it up
+LANE_END_MARGIN_M = 1.0  # [m] stop this far before the end of a lane that must be left
+STOP_LINE_MARGIN_M = 0.5  # [m] stop this far before a closed link
+NEAR_LOOKAHEAD_S = 3.0  # [s] roads converging laterally pair their vehicles this long before they overlap
+COURTESY_M = 100.0  # [m] a merger this close to its lane's end is let in by the controlled follower
+NEAR_REACH_R_SAFE = 3.0
+"""Vehicles ahead whose bodies overlap the ego's path within this many ``R_safe`` are conflict pairs
+even where the lane graph does not relate them (two branches of a diverge that still overlap)."""
 ROW_MARGIN_M = 1e-3
-"""[m] the filter's rows use ``r + 1 mm``: a vehicle that settles on its boundary in steady following
-(h -> 0) stays just inside the safe set measured with ``r``, instead of dithering around h = 0 by the
-discrete-time residual of the one-step prediction (seen: h down to -2.6e-6 m^2, 0.2 um)."""
-H_TOL = 1e-9  # [m^2] h below -H_TOL counts as a violation (the rounding of d^2 - r^2 is ~1e-12)
+"""[m] the least margin the filter's rows add to ``r``: a vehicle that settles on its boundary in
+steady following (h -> 0) stays just inside the safe set measured with ``r``, instead of dithering
+around h = 0 by the discrete-time residual of the one-step prediction (seen: h down to
+-2.6e-6 m^2, 0.2 um)."""
+
+
+def row_margin(a_min: float, dt: float, ballistic: bool) -> float:
+    """The margin [m] the filter's rows add to ``r``: what a neighbour braking at ``|a_min|`` during
+    the step takes off the distance the constant-velocity prediction of ``hdot`` expects
+    (``|a_min| dt^2`` under SUMO's Euler update, half that under the ballistic one), at least
+    :data:`ROW_MARGIN_M`. The P-CBF row assumes the neighbour keeps its velocity (the paper's
+    model); with this margin a leader that brakes as hard as the ego can does not take the pair
+    out of the safe set measured with ``r`` within a step."""
+    return max(ROW_MARGIN_M, abs(a_min) * dt * dt * (0.5 if ballistic else 1.0))
 
 
 def assignment(seed: int, vehicle_id: str) -> tuple[float, float]:
@@ -78,41 +109,75 @@ def assignment(seed: int, vehicle_id: str) -> tuple[float, float]:
 class StepRecord:
     """What one control step saw and did (arrays over the vehicles present at that step).
 
-    The ``pair_*`` arrays are filled only when the controller has an ``on_step`` callback.
+    The ``pair_*`` arrays (the controller's conflict pairs with a controlled ego, in the geometry the
+    rows use) are filled only when the controller has an ``on_step`` callback. The ``audit_*`` arrays
+    are this step's unsafe pairs found by the audit (indices into this step's vehicles).
     """
 
     time_s: float
     ids: list[str]
     uid: IntArray
-    controlled: NDArray[np.bool_]
+    controlled: BoolArray
     lane: IntArray
     lanepos: FloatArray
-    front: FloatArray  # (n, 2) [m]
+    front: FloatArray  # (n, 2) [m] SUMO's front-bumper position
     speed: FloatArray  # [m/s]
     heading: FloatArray  # (n, 2)
+    length: FloatArray  # [m]
     a_nominal: FloatArray  # NaN for background vehicles
     a_command: FloatArray  # NaN for background vehicles
     status: NDArray[np.int8]  # FilterStatus, -1 for background vehicles
-    a_min: float
-    a_max: float
+    a_min: FloatArray  # (n,) lower bound each controlled vehicle's filter used (NaN otherwise)
+    a_max: FloatArray  # (n,)
     pair_h: FloatArray  # (p,) h of every safety-relevant pair with a controlled ego [m^2]
     pair_distance: FloatArray  # (p,) distance used in h [m]
     pair_r: FloatArray  # (p,) radius used in h [m]
     pair_ego: IntArray  # (p,) index into this step's vehicles
     pair_other: IntArray
-    pair_both_controlled: NDArray[np.bool_]
+    pair_both_controlled: BoolArray
     pair_kind: NDArray[np.int8]
     alpha: FloatArray  # (n, q) style each controlled vehicle used this step (NaN rows otherwise)
     filter_result: FilterResult | None
+    yielding: BoolArray = field(default_factory=lambda: np.zeros(0, bool))
+    designated: BoolArray = field(default_factory=lambda: np.zeros(0, bool))  # drawn to be automated
+    audit_i: IntArray = field(default_factory=lambda: np.zeros(0, np.intp))
+    audit_j: IntArray = field(default_factory=lambda: np.zeros(0, np.intp))
+    audit_h: FloatArray = field(default_factory=lambda: np.zeros(0))
+    audit_violation: BoolArray = field(default_factory=lambda: np.zeros(0, bool))
 
 
 @dataclass
 class _Registry:
-    """Per-vehicle facts that do not change, indexed by an integer uid given at first sight."""
+    """Per-vehicle facts, indexed by an integer uid given at first sight (kept across steps)."""
 
     uid_of: dict[str, int] = field(default_factory=dict)
     names: list[str] = field(default_factory=list)
     cap: int = 0
+
+    FIELDS = (
+        ("designated", bool, False),
+        ("controlled", bool, False),
+        ("style", np.intp, -1),
+        ("length", np.float64, 5.0),
+        ("width", np.float64, 1.8),
+        ("min_gap", np.float64, 2.5),
+        ("speed_factor", np.float64, 1.0),
+        ("accel", np.float64, 2.6),
+        ("decel", np.float64, 4.5),
+        ("emergency_decel", np.float64, 9.0),
+        ("a_min", np.float64, -4.5),
+        ("a_max", np.float64, 2.5),
+        ("lc_mode", np.int64, -1),
+        ("speed_mode", np.int64, -1),
+        ("speed_now", np.float64, np.nan),
+        ("seen_step", np.int64, -1),
+        ("prev_pos", np.intp, -1),
+        ("prev_pos_step", np.int64, -1),
+        ("lane_now", np.intp, -1),
+        ("best_lane", np.intp, -1),
+        ("best_offset", np.int64, 0),
+        ("best_length", np.float64, np.inf),
+    )
 
     def ensure(self, n: int) -> None:
         if n <= self.cap:
@@ -120,25 +185,25 @@ class _Registry:
         cap = max(64, self.cap)
         while cap < n:
             cap *= 2
-        for name, dtype, fill in (
-            ("designated", bool, False),
-            ("controlled", bool, False),
-            ("style", np.intp, -1),
-            ("length", np.float64, REFERENCE_LENGTH_M),
-            ("speed_factor", np.float64, 1.0),
-            ("accel", np.float64, 2.6),
-            ("decel", np.float64, 4.5),
-            ("lc_mode", np.int64, -1),
-            ("speed_now", np.float64, np.nan),
-            ("seen_step", np.int64, -1),
-            ("prev_pos", np.intp, -1),
-            ("prev_pos_step", np.int64, -1),
-        ):
+        for name, dtype, fill in self.FIELDS:
             arr = np.full(cap, fill, dtype=dtype)
             if self.cap:
                 arr[: self.cap] = getattr(self, name)
             setattr(self, name, arr)
         self.cap = cap
+
+    def assign(self, ids: list[str]) -> tuple[IntArray, IntArray]:
+        """uids of ``ids`` (new ones appended) and the indices of the new vehicles."""
+        uid = np.fromiter(map(self.uid_of.get, ids, repeat(-1)), dtype=np.intp, count=len(ids))
+        new = np.flatnonzero(uid < 0)
+        for k in new.tolist():
+            u = len(self.names)
+            self.uid_of[ids[k]] = u
+            self.names.append(ids[k])
+            uid[k] = u
+        if new.size:
+            self.ensure(len(self.names))
+        return uid, new
 
 
 @dataclass
@@ -156,6 +221,87 @@ class _Previous:
     alpha: FloatArray  # (n, q) style each vehicle used (NaN rows for background vehicles)
 
 
+@dataclass
+class PairGeometry:
+    """The positions used in ``h`` for each conflict pair (neighbour projected for lane changes)."""
+
+    x_i: FloatArray  # (p, 2) [m]
+    x_j: FloatArray  # (p, 2) [m]
+    r: FloatArray  # (p,) [m]
+    distance: FloatArray  # (p,) [m]
+    h: FloatArray  # (p,) [m^2]
+
+
+def pair_geometry(
+    centre: FloatArray, heading: FloatArray, length: FloatArray, r_safe: float, ego, other, projected
+) -> PairGeometry:
+    """Positions, radius and ``h`` of pairs (ego, other); ``projected`` pairs use ``dx . e_ego`` only."""
+    x_i, x_j = centre[ego], centre[other].copy()
+    if np.any(projected):
+        e = heading[ego[projected]]
+        dx = x_i[projected] - x_j[projected]
+        along = np.einsum("pk,pk->p", dx, e)
+        x_j[projected] = x_i[projected] - along[:, None] * e
+    r = pair_radius(r_safe, length[ego], length[other])
+    dx = x_i - x_j
+    dist = np.sqrt(np.einsum("pk,pk->p", dx, dx))
+    return PairGeometry(x_i, x_j, r, dist, dist * dist - r * r)
+
+
+def _sorted_pairs(ego, other, kind, gap) -> ConflictPairs:
+    order = np.lexsort((other, kind, ego))
+    return ConflictPairs(ego=ego[order], other=other[order], kind=kind[order], gap_m=gap[order])
+
+
+def with_near_leaders(pairs: ConflictPairs, snap: Any, i: IntArray, j: IntArray) -> ConflictPairs:
+    """Add a LEADER pair for every vehicle ahead of a controlled ego, among the candidate pairs
+    ``(i, j)``, whose body overlaps the ego's path (:func:`sumo_pcbf.audit.conflict_mask`) and that
+    is not a pair of that ego already: what the lane graph cannot relate (the two branches just
+    after a diverge, a vehicle half across a lane change) the filter still sees. ``gap_m`` is the
+    front-to-front distance along the ego's heading [m]."""
+    if i.size == 0:
+        return pairs
+    keep = conflict_mask(snap.centre, snap.heading, snap.width, i, j, snap.velocity, NEAR_LOOKAHEAD_S)
+    i, j = i[keep], j[keep]
+    ego = np.concatenate([i, j])
+    other = np.concatenate([j, i])
+    along = np.einsum("pk,pk->p", snap.front[other] - snap.front[ego], snap.heading[ego])
+    new = snap.controlled[ego] & (along > 0)
+    if not np.any(new):
+        return pairs
+    ego, other, along = ego[new], other[new], along[new]
+    n = len(snap.ids)
+    known = np.unique(pairs.ego.astype(np.int64) * n + pairs.other)
+    fresh = ~np.isin(ego.astype(np.int64) * n + other, known)
+    if not np.any(fresh):
+        return pairs
+    ego, other, along = ego[fresh], other[fresh], along[fresh]
+    return _sorted_pairs(
+        np.concatenate([pairs.ego, ego]),
+        np.concatenate([pairs.other, other]),
+        np.concatenate([pairs.kind, np.full(ego.size, PairKind.LEADER, np.int8)]),
+        np.concatenate([pairs.gap_m, along]),
+    )
+
+
+def with_route_leaders(pairs: ConflictPairs, route: Any) -> ConflictPairs:
+    """Replace the table's LEADER pairs of the vehicles whose route leader SUMO was asked for.
+
+    The lane table cannot follow a route past a diverge (or past more than one short line); SUMO's
+    ``getLeader`` can. Pairs stay ordered by (ego, kind, other).
+    """
+    if route is None or not np.any(route.asked_leader):
+        return pairs
+    drop = (pairs.kind == PairKind.LEADER) & route.asked_leader[pairs.ego]
+    ego = np.flatnonzero(route.leader >= 0)
+    keep = ~drop
+    egos = np.concatenate([pairs.ego[keep], ego])
+    other = np.concatenate([pairs.other[keep], route.leader[ego]])
+    kind = np.concatenate([pairs.kind[keep], np.full(ego.size, PairKind.LEADER, np.int8)])
+    gap = np.concatenate([pairs.gap_m[keep], route.leader_gap[ego]])
+    return _sorted_pairs(egos, other, kind, gap)
+
+
 class PcbfController:
     """The P-CBF controller for every controlled vehicle of a running SUMO simulation.
 
@@ -166,9 +312,21 @@ class PcbfController:
     geometry : the network's :class:`~sumo_pcbf.sumo.geometry.LaneGeometry` (same lane order).
     seed : the run's seed (vehicle roles are drawn from it).
     on_step : optional callback receiving every :class:`StepRecord` (tests assert invariants there).
+    rules : the network's :class:`~sumo_pcbf.sumo.roadrules.RoadRules` (built from the scenario's
+        network when not given).
+    ballistic : whether SUMO runs ``--step-method.ballistic`` (the stop rows follow the update rule).
     """
 
-    def __init__(self, scenario: Any, table: LaneTable, geometry: Any, seed: int, on_step=None) -> None:
+    def __init__(
+        self,
+        scenario: Any,
+        table: LaneTable,
+        geometry: Any,
+        seed: int,
+        on_step=None,
+        rules: Any = None,
+        ballistic: bool = False,
+    ) -> None:
         self.scenario = scenario
         self.table = table
         self.geometry = geometry
@@ -176,12 +334,15 @@ class PcbfController:
         self.on_step = on_step
         ctrl = scenario.control
         self.dt = float(scenario.simulation.step_length_s)
+        self.ballistic = bool(ballistic)
+        self.row_margin = row_margin(float(ctrl.a_min_mps2), self.dt, self.ballistic)
         self.takeover = ctrl.controller != "sumo"
         self.adaptive = ctrl.controller == "pcbf-adaptive"
         self.a_min = float(ctrl.a_min_mps2)
         self.a_max = float(ctrl.a_max_mps2)
         self.r_safe = float(ctrl.r_safe_m)
         self.horizon = float(ctrl.horizon_m)
+        self.controllable_vtypes = frozenset(getattr(ctrl, "vtypes", ()) or ())
         if ctrl.controller == "cbf":
             names, alphas, probs = ["cbf"], [[ctrl.cbf_gamma]], [1.0]
         else:
@@ -230,12 +391,17 @@ class PcbfController:
         self.follow_gap_gain = float(nom.gap_gain_per_s2)
         self.follow_speed_gain = float(nom.speed_gain_per_s)
         self.keep_headway = bool(nom.keep_headway)
-        self.vtype_limits = {
-            name: (float(vt.accel_mps2), float(vt.decel_mps2)) for name, vt in scenario.demand.vtypes.items()
-        }
+        if rules is None:
+            from .sumo.roadrules import RoadRules
+
+            rules = RoadRules.from_net(scenario.network.net_file, table, self.horizon)
+        self.rules = rules
+        self.line_feeds_out = np.zeros(table.n_lines, dtype=bool)
+        self.line_feeds_out[table.feeds[:, 0].astype(np.intp)] = True
         self.registry = _Registry()
         self.registry.ensure(64)
         self._last_count = 0
+        self._signals: dict[str, str] = {}
         self.prev: _Previous | None = None
         self.step_index = 0
         self.estimate_log: list[tuple[np.ndarray, ...]] = []
@@ -243,133 +409,124 @@ class PcbfController:
         for lane_id in table.lane_ids:
             lane_edge.append(lane_id.rsplit("_", 1)[0] if "_" in lane_id else lane_id)
         self.lane_edge = np.asarray(lane_edge, dtype=object)
-        self.must_leave = table.change_target >= 0
-        # Counters every run reports.
+        self.audit = SafetyAudit(self.r_safe, self.dt)
+        # Counters every run reports (the audit keeps the safety figures).
         self.counters = {
             "vehicle_steps": 0,
             "cav_steps": 0,
             "interventions": 0,
             "relaxed_steps": 0,
             "fallback_steps": 0,
-            "safe_set_violations": 0,
-            "safe_set_violations_mixed": 0,
-            "controlled_pair_steps": 0,
             "lane_changes_blocked_steps": 0,
+            "stop_row_steps": 0,
             "estimator_samples": 0,
             "estimator_accepted": 0,
         }
-        self.min_pair_distance = np.inf
-        self.min_pair_h = np.inf
         self.cavs_inserted = 0
         self.designated_inserted = 0
 
-    # -- vehicles ----------------------------------------------------------------------------
-    def _register(self, sim: ModuleType, ids: list[str]) -> IntArray:
-        reg = self.registry
-        uid = np.fromiter(map(reg.uid_of.get, ids, repeat(-1)), dtype=np.intp, count=len(ids))
-        new = []
-        for k in np.flatnonzero(uid < 0).tolist():
-            vid = ids[k]
-            u = len(reg.names)
-            reg.uid_of[vid] = u
-            reg.names.append(vid)
-            new.append((k, u, vid))
-            uid[k] = u
-        if new:
-            reg.ensure(len(reg.names))
-            V = sim.vehicle
-            pen = self.scenario.control.penetration
-            for _, u, vid in new:
-                a, b = assignment(self.seed, vid)
-                pinned = self.vehicle_styles.get(vid)
-                reg.designated[u] = a < pen or pinned is not None
-                reg.controlled[u] = reg.designated[u] and self.takeover
-                if pinned is not None:
-                    reg.style[u] = pinned
-                else:
-                    drawn = np.searchsorted(self.style_cdf, b, side="right")
-                    reg.style[u] = int(min(drawn, len(self.style_cdf) - 1))
-                reg.length[u] = V.getLength(vid)
-                reg.speed_factor[u] = V.getSpeedFactor(vid)
-                accel, decel = self.vtype_limits.get(V.getTypeID(vid), (V.getAccel(vid), V.getDecel(vid)))
-                reg.accel[u], reg.decel[u] = accel, decel
-                self.designated_inserted += int(reg.designated[u])
-                if reg.controlled[u]:
-                    self.cavs_inserted += 1
-                    V.setSpeedMode(vid, SPEED_MODE_TAKEOVER)
-                    V.setLaneChangeMode(vid, LC_MODE_STRATEGIC)
-                    reg.lc_mode[u] = LC_MODE_STRATEGIC
-                    V.setColor(vid, (0, 160, 255, 255))
-        return uid
+    # -- observe -----------------------------------------------------------------------------
+    def _observe(self, sim: ModuleType):
+        """SUMO -> :class:`~sumo_pcbf.sumo.observe.Snapshot` (new vehicles registered and taken over)."""
+        from .sumo import observe as obs
 
-    # -- geometry helpers --------------------------------------------------------------------
-    def _pair_geometry(self, centre, heading, length, ego, other, projected):
-        """Positions used in h for pairs (neighbour projected onto the ego's heading where asked)."""
-        x_i, x_j = centre[ego], centre[other].copy()
-        if np.any(projected):
-            e = heading[ego[projected]]
-            dx = x_i[projected] - x_j[projected]
-            along = np.einsum("pk,pk->p", dx, e)
-            x_j[projected] = x_i[projected] - along[:, None] * e
-        r = self.r_safe + np.maximum(0.0, 0.5 * (length[ego] + length[other]) - REFERENCE_LENGTH_M)
-        return x_i, x_j, r
-
-    def _vehicles_by_lane(self, sim: ModuleType) -> tuple[list[str], IntArray]:
-        """All vehicles on the network and their lane indices.
-
-        With more vehicles than lanes, one ``lane.getLastStepVehicleIDs`` call per lane gives both at
-        once (lanes x 1 call instead of vehicles x 2: the ID list and every ``getLaneID``); with
-        fewer, the per-vehicle way is cheaper. Vehicles not on a lane (teleporting) are in neither.
-        """
-        lane_ids = self.table.lane_ids
-        if self._last_count > len(lane_ids):
-            per_lane = list(map(sim.lane.getLastStepVehicleIDs, lane_ids))
-            counts = np.fromiter(map(len, per_lane), dtype=np.intp, count=len(per_lane))
-            ids = [vid for group in per_lane for vid in group]
-            lane = np.repeat(np.arange(len(lane_ids), dtype=np.intp), counts)
-            if len(set(ids)) == len(ids):  # a continuous lane change lists a vehicle twice
-                self._last_count = len(ids)
-                return ids, lane
-        ids = list(sim.vehicle.getIDList())
-        lane = self.table.index_of(list(map(sim.vehicle.getLaneID, ids)))
+        ids, lane = obs.vehicles_by_lane(sim, self.table, self._last_count)
         self._last_count = len(ids)
-        return ids, lane
-
-    # -- the step ----------------------------------------------------------------------------
-    def step(self, sim: ModuleType) -> StepRecord:
-        """Read the state, run the pipeline, write the accelerations (before ``simulationStep``)."""
-        V = sim.vehicle
-        t = float(sim.simulation.getTime())
-        ids, lane = self._vehicles_by_lane(sim)
-        n = len(ids)
-        uid = self._register(sim, ids)
-        self._uid_now = uid
         reg = self.registry
-        # One getter per vehicle and variable is the fastest read libsumo offers (subscriptions
-        # cost more per step); map() keeps the loop in C.
-        speed = np.fromiter(map(V.getSpeed, ids), dtype=np.float64, count=n)
-        lanepos = np.fromiter(map(V.getLanePosition, ids), dtype=np.float64, count=n)
-        known = lane >= 0
-        front = np.zeros((n, 2))
-        heading = np.tile([1.0, 0.0], (n, 1))
-        if np.any(known):
-            front[known], heading[known] = self.geometry.locate(lane[known], lanepos[known])
-        for k in np.flatnonzero(~known):  # off the lane table (should not happen): ask SUMO
-            front[k] = V.getPosition(ids[k])
-            ang = np.radians(90.0 - V.getAngle(ids[k]))
-            heading[k] = (np.cos(ang), np.sin(ang))
+        uid, new = reg.assign(ids)
+        if new.size:
+            vtypes = obs.read_new_vehicles(sim, ids, new, reg, uid)
+            self._designate(sim, [ids[k] for k in new.tolist()], uid[new], vtypes)
+        speed, lanepos, front, heading = obs.read_motion(sim, ids)
         length = reg.length[uid]
-        centre = front - 0.5 * length[:, None] * heading
-        velocity = speed[:, None] * heading
-        controlled = reg.controlled[uid] & known
-        designated = reg.designated[uid] & known
+        known = lane >= 0
+        snap = obs.Snapshot(
+            time_s=float(sim.simulation.getTime()),
+            ids=ids,
+            uid=uid,
+            lane=lane,
+            lanepos=lanepos,
+            speed=speed,
+            front=front,
+            heading=heading,
+            centre=front - 0.5 * length[:, None] * heading,
+            velocity=speed[:, None] * heading,
+            length=length,
+            width=reg.width[uid],
+            controlled=reg.controlled[uid] & known,
+            designated=reg.designated[uid] & known,
+            new=new,
+        )
+        if self.takeover:
+            snap.route = obs.route_view(
+                sim, snap, self.table, self.rules, reg, self.horizon, self.line_feeds_out
+            )
+        if self.rules.tls_ids:
+            prev_lane = np.where(reg.seen_step[uid] == self.step_index - 1, reg.lane_now[uid], -1)
+            # SUMO switches its signals before it moves the vehicles: the state now is the one
+            # the last step's moves were made under.
+            self._signals = obs.signal_states(sim, self.rules)
+            snap.red_crossings = obs.red_light_crossings(
+                sim, self.rules, prev_lane, lane, snap.designated, self._signals
+            )
+        reg.lane_now[uid] = lane
+        reg.speed_now[uid] = speed
+        reg.seen_step[uid] = self.step_index
+        return snap
 
-        pairs = conflict_pairs(self.table, np.where(known, lane, -1), lanepos, None, self.horizon)
+    def _designate(self, sim: ModuleType, names: list[str], uids: IntArray, vtypes: list[str]) -> None:
+        """Draw who of the new vehicles is automated, with which style, and take them over."""
+        reg = self.registry
+        pen = self.scenario.control.penetration
+        V = sim.vehicle
+        for vid, u, vtype in zip(names, uids.tolist(), vtypes, strict=True):
+            a, b = assignment(self.seed, vid)
+            pinned = self.vehicle_styles.get(vid)
+            # Vehicles with stops in their plan (bus stops, parking) stay SUMO's: dwelling at a stop
+            # is SUMO's logic, which overrides any commanded acceleration.
+            eligible = (not self.controllable_vtypes or vtype in self.controllable_vtypes) and not (
+                V.getStops(vid)
+            )
+            reg.designated[u] = (eligible and a < pen) or pinned is not None
+            reg.controlled[u] = reg.designated[u] and self.takeover
+            if pinned is not None:
+                reg.style[u] = pinned
+            else:
+                drawn = np.searchsorted(self.style_cdf, b, side="right")
+                reg.style[u] = int(min(drawn, len(self.style_cdf) - 1))
+            # The vehicle's own vType limits, clipped by the scenario's (trucks brake less).
+            reg.a_min[u] = max(self.a_min, -reg.decel[u])
+            reg.a_max[u] = min(self.a_max, reg.accel[u])
+            self.designated_inserted += int(reg.designated[u])
+            if reg.controlled[u]:
+                self.cavs_inserted += 1
+                V.setSpeedMode(vid, SPEED_MODE_TAKEOVER)
+                reg.speed_mode[u] = SPEED_MODE_TAKEOVER
+                V.setLaneChangeMode(vid, LC_MODE_STRATEGIC)
+                reg.lc_mode[u] = LC_MODE_STRATEGIC
+                V.setColor(vid, (0, 160, 255, 255))
 
-        if self.estimate:
-            self._update_estimator(uid, speed, t)
+    # -- pairs -------------------------------------------------------------------------------
+    def _pairs(self, snap) -> ConflictPairs:
+        """Conflict pairs of the lane table, with the route's leaders and lane-change targets, and
+        the vehicles close ahead whose bodies overlap the ego's path (:func:`with_near_leaders`)."""
+        known = snap.lane >= 0
+        targets = snap.route.change_target if snap.route is not None else None
+        pairs = conflict_pairs(
+            self.table, np.where(known, snap.lane, -1), snap.lanepos, None, self.horizon, targets
+        )
+        pairs = with_route_leaders(pairs, snap.route)
+        reach = max(NEAR_REACH_R_SAFE * self.r_safe, self.audit.reach(snap.length))
+        self._near = near_pairs(snap.centre, reach)
+        return with_near_leaders(pairs, snap, *self._near)
 
-        # Styles: assigned, or the adaptive rule's answer to a converged estimate of the partner.
+    # -- styles ------------------------------------------------------------------------------
+    def _styles(self, snap, pairs: ConflictPairs):
+        """Each controlled vehicle's alpha: assigned, or the adaptive rule's answer to a converged
+        estimate of its negotiation partner. Also returns (egos, partners, partner alphas) with a
+        converged estimate, for the pairwise row."""
+        n = len(snap.ids)
+        reg, uid, controlled = self.registry, snap.uid, snap.controlled
         alpha = np.full((n, self.q), np.nan)
         alpha[controlled] = self.style_alpha[reg.style[uid[controlled]]]
         primary = self._primary_partner(pairs, n)
@@ -388,220 +545,162 @@ class PcbfController:
             chosen[:, :width] = table_alpha[choice, :width]
             alpha[egos] = chosen
             partner_alpha = (egos[conv], primary[egos[conv]], est_alpha[conv])
+        return alpha, partner_alpha
 
-        # Conflict rows of the controlled vehicles.
+    # -- rows --------------------------------------------------------------------------------
+    def _pair_rows(self, snap, pairs: ConflictPairs, geo: PairGeometry, alpha: FloatArray, sel: IntArray):
+        """P-CBF rows of the pairs ``sel`` (their egos' styles, positions as used in h)."""
+        e_idx, o_idx = pairs.ego[sel], pairs.other[sel]
+        return pair_rows(
+            geo.x_i[sel],
+            snap.velocity[e_idx],
+            snap.heading[e_idx],
+            geo.x_j[sel],
+            snap.velocity[o_idx],
+            alpha[e_idx],
+            geo.r[sel] + self.row_margin,
+            self.dt,
+        )
+
+    def _stop_points(self, snap, lc_open: BoolArray) -> FloatArray:
+        """Distance [m] to the nearest point each vehicle must stop before (inf: none).
+
+        A red signal or a closed link always; a yellow one when the vehicle can still stop at its
+        hardest braking (otherwise it goes: stopping would not make it any safer); the end of a
+        lane the route must leave while the change is not done.
+        """
+        route = snap.route
+        if route is None:
+            return np.full(len(snap.ids), np.inf)
+        stop = route.stop_m - STOP_LINE_MARGIN_M
+        yellow = route.stop_yellow & np.isfinite(stop)
+        if np.any(yellow):
+            k = np.flatnonzero(yellow)
+            decel = -self.registry.a_min[snap.uid[k]]
+            go = ~can_stop(snap.speed[k], stop[k], decel, self.dt, self.ballistic)
+            stop[k[go]] = np.inf
+        lane_end = route.lane_end_m - LANE_END_MARGIN_M
+        return np.where(np.isfinite(route.lane_end_m), np.minimum(stop, lane_end), stop)
+
+    def _rows(self, snap, pairs, geo, alpha, lc_open, partner_alpha, stop_m):
+        """Every row ``c a <= d`` of the controlled vehicles, as (vehicle, c, d) arrays."""
+        controlled = snap.controlled
+        n = len(snap.ids)
         is_lc = pairs.kind == PairKind.LANE_CHANGE
         ego_ctrl = controlled[pairs.ego]
-        x_i, x_j, r = self._pair_geometry(centre, heading, length, pairs.ego, pairs.other, is_lc)
-        dxp = x_i - x_j
-        dist = np.sqrt(np.einsum("pk,pk->p", dxp, dxp))
-        h_pair = dist**2 - r**2
-
-        def rows_of(sel: IntArray):
-            """P-CBF rows of the pairs ``sel`` (their egos' styles, positions as used in h)."""
-            e_idx, o_idx = pairs.ego[sel], pairs.other[sel]
-            return pair_rows(
-                x_i[sel],
-                velocity[e_idx],
-                heading[e_idx],
-                x_j[sel],
-                velocity[o_idx],
-                alpha[e_idx],
-                r[sel] + ROW_MARGIN_M,
-                self.dt,
-            )
-
-        lc_rows = None
-        if np.any(is_lc & ego_ctrl):
-            li = np.flatnonzero(is_lc & ego_ctrl)
-            rows = rows_of(li)
-            lc_rows = (li, rows.c, rows.d)
-        lc_open = self._lane_change_gate(sim, ids, uid, controlled, lane, pairs, h_pair, lc_rows)
         # The rear vehicle is responsible: a controlled vehicle does not speed up to escape a
         # same-line follower (that row would push it into a stopped queue ahead). Follower pairs
-        # stay in the safety figures and the estimator; merge partners behind keep their rows
-        # (that is the P-CBF negotiation of who merges first).
-        # The same holds for the target lane's follower during a lane change: it is checked by
-        # the lane-change gate, not enforced as a row.
+        # stay in the audit and the estimator; merge partners behind keep their rows (that is the
+        # P-CBF negotiation of who merges first). The same holds for the target lane's follower
+        # during a lane change: it is checked by the lane-change gate, not enforced as a row.
         rows_mask = (
             ego_ctrl & (pairs.kind != PairKind.FOLLOWER) & (~is_lc | (lc_open[pairs.ego] & (pairs.gap_m > 0)))
         )
         ri = np.flatnonzero(rows_mask)
-
         local = np.full(n, -1, dtype=np.intp)
         ci = np.flatnonzero(controlled)
         local[ci] = np.arange(ci.size)
         row_veh, row_c, row_d = [], [], []
         if ri.size:
-            rows = rows_of(ri)
+            rows = self._pair_rows(snap, pairs, geo, alpha, ri)
             row_veh.append(local[pairs.ego[ri]])
             row_c.append(rows.c)
             row_d.append(rows.d)
-        # The end of a lane that must be left is a standing obstacle.
-        on_end_lane = controlled & known & self.must_leave[np.maximum(lane, 0)]
-        if np.any(on_end_lane):
-            k = np.flatnonzero(on_end_lane)
-            end_xy, _ = self.geometry.locate(lane[k], self.geometry.length[lane[k]])
-            r_end = 0.5 * length[k] + LANE_END_MARGIN_M
-            rows = pair_rows(
-                centre[k], velocity[k], heading[k], end_xy, np.zeros_like(end_xy), alpha[k], r_end, self.dt
-            )
-            row_veh.append(local[k])
-            row_c.append(rows.c)
-            row_d.append(rows.d)
+        # Stop points: keep the vehicle able to stop before them at its hardest braking.
+        stopping = np.flatnonzero(controlled & np.isfinite(stop_m))
+        if stopping.size:
+            decel = -self.registry.a_min[snap.uid[stopping]]
+            bound = stop_accel_bound(snap.speed[stopping], stop_m[stopping], decel, self.dt, self.ballistic)
+            row_veh.append(local[stopping])
+            row_c.append(np.ones(stopping.size))
+            row_d.append(bound)
+            self.counters["stop_row_steps"] += int(stopping.size)
         # The paper's pairwise condition with partners whose style has converged.
         if partner_alpha is not None and self.scenario.adaptive.pairwise_row and partner_alpha[0].size:
             e_idx, o_idx, a_j = partner_alpha
             a_j_full = np.zeros((a_j.shape[0], self.q))
             a_j_full[:, : a_j.shape[1]] = np.clip(a_j, 0.0, None)
-            xi, xj, rr = self._pair_geometry(
-                centre, heading, length, e_idx, o_idx, np.zeros(e_idx.size, bool)
+            g = pair_geometry(
+                snap.centre, snap.heading, snap.length, self.r_safe, e_idx, o_idx, np.zeros(e_idx.size, bool)
             )
-            c, d = pairwise_rows(xi, heading[e_idx], xj, alpha[e_idx], a_j_full, rr + ROW_MARGIN_M, self.dt)
+            c, d = pairwise_rows(
+                g.x_i, snap.heading[e_idx], g.x_j, alpha[e_idx], a_j_full, g.r + self.row_margin, self.dt
+            )
             row_veh.append(local[e_idx])
             row_c.append(c)
             row_d.append(d)
+        if not row_veh:
+            return np.zeros(0, np.intp), np.zeros(0), np.zeros(0)
+        return np.concatenate(row_veh), np.concatenate(row_c), np.concatenate(row_d)
 
-        a_nom_all = np.full(n, np.nan)
-        a_cmd_all = np.full(n, np.nan)
-        status_all = np.full(n, -1, dtype=np.int8)
-        result = None
-        if ci.size:
-            v_des = (
-                self.geometry.speed_limit[lane[ci]] * reg.speed_factor[uid[ci]]
-                if self.nominal_fixed is None
-                else np.full(ci.size, self.nominal_fixed)
-            )
-            a_nom = self._nominal(ci, v_des, speed, length, pairs, lc_open)
-            # The end of a lane that must be left is a standing leader while no gap is open.
-            end = on_end_lane[ci] & ~lc_open[ci] & self.keep_headway
-            if np.any(end):
-                k = ci[end]
-                gap = self.geometry.length[lane[k]] - lanepos[k] - LANE_END_MARGIN_M
-                a_end = self.follow_gap_gain * (gap - self.standstill_gap - self.time_gap * speed[k]) - (
-                    self.follow_speed_gain * speed[k]
-                )
-                a_nom[end] = np.minimum(a_nom[end], np.clip(a_end, self.a_min, self.nominal_accel))
-            # Built directly: every array already has its shape and dtype (build() would check).
-            problem = FilterProblem(
-                a_nom,
-                np.full(ci.size, self.a_min),
-                np.full(ci.size, self.a_max),
-                np.concatenate(row_veh) if row_veh else np.zeros(0, np.intp),
-                np.concatenate(row_c) if row_c else np.zeros(0),
-                np.concatenate(row_d) if row_d else np.zeros(0),
-            )
-            result = self.filter.solve(problem)
-            accel = result.accel
-            # A stopped vehicle cannot brake further: SUMO clamps speed at 0, so command what happens.
-            accel = np.maximum(accel, -speed[ci] / self.dt)
-            a_nom_all[ci], a_cmd_all[ci], status_all[ci] = a_nom, accel, result.status
-            set_accel, dt = V.setAcceleration, self.dt
-            for k, a in zip(ci.tolist(), accel.tolist(), strict=True):
-                set_accel(ids[k], a, dt)
-            c = self.counters
-            c["cav_steps"] += int(ci.size)
-            c["interventions"] += int(np.count_nonzero(result.intervened))
-            c["relaxed_steps"] += int(np.count_nonzero(result.status == FilterStatus.RELAXED))
-            c["fallback_steps"] += int(np.count_nonzero(result.status == FilterStatus.FALLBACK))
-
-        # Safety figures over the conflict pairs of controlled (designated) vehicles.
-        safety = designated[pairs.ego] & (~is_lc)
-        both = safety & designated[pairs.other]
-        # Count each unordered pair of two controlled vehicles once.
-        lo = np.minimum(uid[pairs.ego], uid[pairs.other])
-        hi = np.maximum(uid[pairs.ego], uid[pairs.other])
-        key = lo.astype(np.int64) << 32 | hi.astype(np.int64)
-        _, first = np.unique(np.where(safety, key, -1), return_index=True)
-        unique_pair = np.zeros(pairs.ego.size, dtype=bool)
-        unique_pair[first] = True
-        unique_pair &= safety
-        viol = unique_pair & (h_pair < -H_TOL)
-        self.counters["safe_set_violations"] += int(np.count_nonzero(viol & both))
-        self.counters["safe_set_violations_mixed"] += int(np.count_nonzero(viol & ~both))
-        self.counters["controlled_pair_steps"] += int(np.count_nonzero(unique_pair))
-        self.counters["vehicle_steps"] += n
-        if np.any(safety):
-            self.min_pair_distance = min(self.min_pair_distance, float(dist[safety].min()))
-            self.min_pair_h = min(self.min_pair_h, float(h_pair[safety].min()))
-
-        # Keep this step for the estimator of the next one.
-        for_est = controlled | designated
-        self.prev = _Previous(
-            step=self.step_index,
-            uid=uid,
-            centre=centre,
-            velocity=velocity,
-            heading=heading,
-            speed=speed,
-            length=length,
-            pairs=pairs,
-            alpha=np.where(for_est[:, None], alpha, np.nan),
-        )
-        self.step_index += 1
-        listening = self.on_step is not None
-        empty_f, empty_i = np.zeros(0), np.zeros(0, np.intp)
-        record = StepRecord(
-            time_s=t,
-            ids=ids,
-            uid=uid,
-            controlled=controlled,
-            lane=lane,
-            lanepos=lanepos,
-            front=front,
-            speed=speed,
-            heading=heading,
-            a_nominal=a_nom_all,
-            a_command=a_cmd_all,
-            status=status_all,
-            a_min=self.a_min,
-            a_max=self.a_max,
-            # The pair arrays serve on_step callbacks only: skip the copies when nobody listens.
-            pair_h=h_pair[safety] if listening else empty_f,
-            pair_distance=dist[safety] if listening else empty_f,
-            pair_r=r[safety] if listening else empty_f,
-            pair_ego=pairs.ego[safety] if listening else empty_i,
-            pair_other=pairs.other[safety] if listening else empty_i,
-            pair_both_controlled=both[safety] if listening else np.zeros(0, bool),
-            pair_kind=pairs.kind[safety] if listening else np.zeros(0, np.int8),
-            alpha=alpha,
-            filter_result=result,
-        )
-        if self.on_step is not None:
-            self.on_step(record)
-        return record
-
-    def _nominal(self, ci, v_des, speed, length, pairs, lc_open) -> FloatArray:
-        """Cruise to ``v_des``, and keep a time gap to the vehicle ahead (ACC-style):
+    # -- nominal -----------------------------------------------------------------------------
+    def _nominal(self, snap, pairs: ConflictPairs, pending: BoolArray, stop_m: FloatArray) -> FloatArray:
+        """Cruise to ``v_des``, and keep a time gap to the vehicle or stop point ahead (ACC-style):
 
             a_cruise = clip(k (v_des - v), -b_comf, a_comf)
             a_follow = k_s (s - s0 - T v) + k_v (v_lead - v),    s = bumper gap [m]
+            s0 >= r_ij + margin - (L_i + L_j) / 2    (standing still inside the safe set)
             a_nom    = min(a_cruise, clip(a_follow, a_min, a_comf))
 
-        The vehicle ahead is the same-line leader, a merge partner ahead in distance-to-merge, and
-        (while a lane change is pending) the target lane's leader; the end of a lane that must be
-        left counts as a standing leader while no gap is open. The barrier is the safety layer;
-        this headway policy is what keeps traffic at realistic gaps (the barrier alone would let a
-        vehicle follow at ``R_safe`` at any speed).
+        The vehicle ahead is the leader along the route, a merge partner ahead in
+        distance-to-merge, and (while a lane change is pending) the target lane's leader, so the
+        vehicle falls in behind it and takes the gap instead of waiting at the lane end; a stop
+        point is a standing leader. The barrier is the safety layer; this headway policy is what
+        keeps traffic at realistic gaps (the barrier alone would let a vehicle follow at ``R_safe``
+        at any speed).
         """
+        reg, uid = self.registry, snap.uid
+        ci = np.flatnonzero(snap.controlled)
+        speed, length = snap.speed, snap.length
+        v_des = (
+            self.geometry.speed_limit[snap.lane[ci]] * reg.speed_factor[uid[ci]]
+            if self.nominal_fixed is None
+            else np.full(ci.size, self.nominal_fixed)
+        )
         a_cruise = np.clip(self.nominal_gain * (v_des - speed[ci]), -self.nominal_decel, self.nominal_accel)
         if not self.keep_headway:
             return a_cruise
-        ahead = (pairs.gap_m > 0) & (
-            (pairs.kind == PairKind.LEADER)
-            | (pairs.kind == PairKind.MERGE)
-            | ((pairs.kind == PairKind.LANE_CHANGE) & lc_open[pairs.ego])
-        )
-        sel = np.flatnonzero(ahead & self.registry.controlled[self._uid_now[pairs.ego]])
+        ahead = (pairs.gap_m > 0) & ((pairs.kind == PairKind.LEADER) | (pairs.kind == PairKind.MERGE))
+        changing = (pairs.kind == PairKind.LANE_CHANGE) & pending[pairs.ego]
+        target_leader = changing & (pairs.gap_m > 0)
+        # Courtesy: a controlled vehicle lets in the vehicle ahead of it that must change into its
+        # lane and is running out of lane (the P-CBF negotiation of an acceleration lane).
+        lane_end = snap.route.lane_end_m if snap.route is not None else np.full(speed.size, np.inf)
+        courtesy = changing & (pairs.gap_m <= 0) & snap.controlled[pairs.other]
+        courtesy &= lane_end[pairs.ego] < COURTESY_M
+        # Only a follower that can still stop behind the merger lets it in; one already beside
+        # it drives on (stopping there would block both for good).
+        courtesy &= -pairs.gap_m >= pair_radius(self.r_safe, length[pairs.ego], length[pairs.other])
         a_follow = np.full(speed.size, np.inf)
-        if sel.size:
+        for sel, floor, swap in (
+            (np.flatnonzero(ahead & snap.controlled[pairs.ego]), -np.inf, False),
+            # Falling in behind the target lane's leader (or letting a merger in) is done gently:
+            # braking hard beside the target lane would only lose the speed the merge needs.
+            (np.flatnonzero(target_leader), -self.nominal_decel, False),
+            (np.flatnonzero(courtesy), -self.nominal_decel, True),
+        ):
+            if not sel.size:
+                continue
             e, o = pairs.ego[sel], pairs.other[sel]
-            gap = pairs.gap_m[sel] - 0.5 * (length[e] + length[o])
-            acc = self.follow_gap_gain * (gap - self.standstill_gap - self.time_gap * speed[e]) + (
+            if swap:
+                e, o = o, e
+            gap = np.abs(pairs.gap_m[sel]) - length[o]  # front to front, less the leader's length
+            # Standing still, the barrier wants the centres r + margin apart: never plan closer.
+            r = pair_radius(self.r_safe, length[e], length[o])
+            s0 = np.maximum(self.standstill_gap, r + self.row_margin - 0.5 * (length[e] + length[o]))
+            acc = self.follow_gap_gain * (gap - s0 - self.time_gap * speed[e]) + (
                 self.follow_speed_gain * (speed[o] - speed[e])
             )
-            np.minimum.at(a_follow, e, acc)
-        a_follow = np.clip(a_follow[ci], self.a_min, self.nominal_accel)
+            np.minimum.at(a_follow, e, np.maximum(acc, floor))
+        stopping = np.isfinite(stop_m)
+        if np.any(stopping):
+            k = np.flatnonzero(stopping)
+            gap = stop_m[k]
+            acc = self.follow_gap_gain * (gap - self.standstill_gap - self.time_gap * speed[k]) - (
+                self.follow_speed_gain * speed[k]
+            )
+            a_follow[k] = np.minimum(a_follow[k], acc)
+        a_follow = np.clip(a_follow[ci], reg.a_min[uid[ci]], self.nominal_accel)
         return np.minimum(a_cruise, a_follow)
 
     def _primary_partner(self, pairs: ConflictPairs, n: int) -> IntArray:
@@ -615,47 +714,237 @@ class PcbfController:
             primary[ego[first]] = pairs.other[order[first]]
         return primary
 
-    def _lane_change_gate(self, sim, ids, uid, controlled, lane, pairs, h_pair, lc_rows):
-        """Allow SUMO's lane change off a must-leave lane only into a gap the filter can keep.
+    def _lane_change_gate(self, snap, pairs, geo, alpha) -> tuple[BoolArray, BoolArray]:
+        """Which controlled vehicles need a lane change (pending) and may make it now (open).
 
-        Open when both target-lane neighbours are at ``h >= 0`` (longitudinally) and their rows
-        admit an acceleration in ``[a_min / 2, a_max]``: the change must not need hard braking
-        (nor a neighbour behind closing faster than the ego can pull away).
+        Open when both target-lane neighbours are at ``h >= 0`` (longitudinally), the ego's rows
+        against the target lane's leader admit an acceleration of at least ``a_min / 2`` (no hard
+        braking needed), and the target lane's follower can keep its own barrier against the ego
+        braking at most ``a_min / 2`` of its own: the rear vehicle is responsible, but the change
+        must leave it a comfortable answer. The follower's row is its P-CBF row with the ego as
+        its leader (projected onto the follower's heading), with the follower's style if it is
+        controlled and, for a SUMO driver, the ego's own style as the assumption.
         """
-        n = len(ids)
-        on_end = controlled & (lane >= 0) & self.must_leave[np.maximum(lane, 0)]
+        n = len(snap.ids)
+        route = snap.route
+        pending = np.zeros(n, dtype=bool)
+        if route is not None:
+            pending = snap.controlled & (route.change_target >= 0)
         open_ = np.zeros(n, dtype=bool)
-        if not np.any(on_end):
-            return open_
-        is_lc = pairs.kind == PairKind.LANE_CHANGE
+        if not np.any(pending):
+            return pending, open_
+        reg, uid = self.registry, snap.uid
+        lc = np.flatnonzero((pairs.kind == PairKind.LANE_CHANGE) & snap.controlled[pairs.ego])
         blocked = np.zeros(n, dtype=bool)
-        np.logical_or.at(blocked, pairs.ego[is_lc & (h_pair < 0)], True)
-        if lc_rows is not None:
-            li, c, d = lc_rows
-            ego = pairs.ego[li]
+        np.logical_or.at(blocked, pairs.ego[lc[geo.h[lc] < 0]], True)
+        ahead, behind = lc[pairs.gap_m[lc] > 0], lc[pairs.gap_m[lc] <= 0]
+        if ahead.size:
+            rows = self._pair_rows(snap, pairs, geo, alpha, ahead)
+            brake = rows.c > 0
             with np.errstate(divide="ignore", invalid="ignore"):
-                bound = d / c
-            hi = np.full(n, self.a_max)
-            lo = np.full(n, 0.5 * self.a_min)
-            np.minimum.at(hi, ego[c > 0], bound[c > 0])
-            np.maximum.at(lo, ego[c < 0], bound[c < 0])
-            blocked |= lo > hi
-        open_ = on_end & ~blocked
-        reg = self.registry
+                needed = rows.d / rows.c
+            ego = pairs.ego[ahead]
+            hard = brake & (needed < 0.5 * reg.a_min[uid[ego]])
+            np.logical_or.at(blocked, ego[hard], True)
+        if behind.size:
+            ego, fol = pairs.ego[behind], pairs.other[behind]
+            g = pair_geometry(
+                snap.centre, snap.heading, snap.length, self.r_safe, fol, ego, np.ones(fol.size, bool)
+            )
+            style = np.where(np.isnan(alpha[fol]), alpha[ego], alpha[fol])
+            rows = pair_rows(
+                g.x_i,
+                snap.velocity[fol],
+                snap.heading[fol],
+                g.x_j,
+                snap.velocity[ego],
+                style,
+                g.r + self.row_margin,
+                self.dt,
+            )
+            with np.errstate(divide="ignore", invalid="ignore"):
+                needed = rows.d / rows.c
+            a_min_f = np.where(snap.controlled[fol], reg.a_min[uid[fol]], -reg.decel[uid[fol]])
+            hard = (rows.c > 0) & (needed < 0.5 * a_min_f)
+            np.logical_or.at(blocked, ego[hard], True)
+        open_ = pending & ~blocked
+        self.counters["lane_changes_blocked_steps"] += int(np.count_nonzero(pending & ~open_))
+        return pending, open_
+
+    # -- actuate -----------------------------------------------------------------------------
+    def _actuate(
+        self, sim: ModuleType, snap, accel: FloatArray, pending: BoolArray, lc_open: BoolArray
+    ) -> None:
+        """Accelerations for the next step, and lane-change modes where the gate changed its mind."""
+        from .sumo.observe import set_accelerations
+
+        ci = np.flatnonzero(snap.controlled)
+        set_accelerations(sim, snap.ids, ci, accel, self.dt)
+        reg, uid = self.registry, snap.uid
+        want = np.where(pending & ~lc_open, LC_MODE_BLOCKED, LC_MODE_STRATEGIC)
+        change = np.flatnonzero(snap.controlled & (reg.lc_mode[uid] != want))
         V = sim.vehicle
-        for k in np.flatnonzero(on_end):
-            want = LC_MODE_STRATEGIC if open_[k] else LC_MODE_BLOCKED
-            u = uid[k]
-            if reg.lc_mode[u] != want:
-                V.setLaneChangeMode(ids[k], want)
-                reg.lc_mode[u] = want
-        # Vehicles that left such a lane get their normal mode back.
-        back = controlled & ~on_end & (reg.lc_mode[uid] == LC_MODE_BLOCKED)
-        for k in np.flatnonzero(back):
-            V.setLaneChangeMode(ids[k], LC_MODE_STRATEGIC)
-            reg.lc_mode[uid[k]] = LC_MODE_STRATEGIC
-        self.counters["lane_changes_blocked_steps"] += int(np.count_nonzero(on_end & ~open_))
-        return open_
+        for k in change.tolist():
+            V.setLaneChangeMode(snap.ids[k], int(want[k]))
+            reg.lc_mode[uid[k]] = want[k]
+        # In a yield zone SUMO's right of way and safe speed stay on top of the command.
+        mode = np.where(self._yielding(snap), SPEED_MODE_YIELD, SPEED_MODE_TAKEOVER)
+        for k in np.flatnonzero(snap.controlled & (reg.speed_mode[uid] != mode)).tolist():
+            V.setSpeedMode(snap.ids[k], int(mode[k]))
+            reg.speed_mode[uid[k]] = mode[k]
+
+    def _yielding(self, snap) -> BoolArray:
+        """Controlled vehicles in a yield zone (:class:`~sumo_pcbf.sumo.roadrules.RoadRules`)."""
+        return snap.controlled & (snap.lane >= 0) & self.rules.yield_zone[np.maximum(snap.lane, 0)]
+
+    # -- the step ----------------------------------------------------------------------------
+    def step(self, sim: ModuleType) -> StepRecord:
+        """Read the state, run the pipeline, write the accelerations (before ``simulationStep``)."""
+        snap = self._observe(sim)
+        pairs = self._pairs(snap)
+        if self.estimate:
+            self._update_estimator(snap.uid, snap.speed, snap.time_s)
+        alpha, partner_alpha = self._styles(snap, pairs)
+        geo = pair_geometry(
+            snap.centre,
+            snap.heading,
+            snap.length,
+            self.r_safe,
+            pairs.ego,
+            pairs.other,
+            pairs.kind == PairKind.LANE_CHANGE,
+        )
+        pending, lc_open = self._lane_change_gate(snap, pairs, geo, alpha)
+        stop_m = self._stop_points(snap, lc_open)
+        row_veh, row_c, row_d = self._rows(snap, pairs, geo, alpha, lc_open, partner_alpha, stop_m)
+        result, a_nom, accel = self._filter(snap, pairs, pending, stop_m, row_veh, row_c, row_d)
+        if accel.size or np.any(snap.controlled):
+            self._actuate(sim, snap, accel, pending, lc_open)
+        unsafe = self._audit(snap)
+        self._remember(snap, pairs, alpha)
+        return self._record(snap, pairs, geo, alpha, a_nom, accel, result, unsafe)
+
+    def _filter(self, snap, pairs, pending, stop_m, row_veh, row_c, row_d):
+        """Nominal accelerations and one batched filter call for every controlled vehicle."""
+        ci = np.flatnonzero(snap.controlled)
+        if ci.size == 0:
+            return None, np.zeros(0), np.zeros(0)
+        reg, uid = self.registry, snap.uid
+        a_nom = self._nominal(snap, pairs, pending, stop_m)
+        a_lo, a_hi = reg.a_min[uid[ci]], reg.a_max[uid[ci]]
+        # Built directly: every array already has its shape and dtype (build() would check).
+        result = self.filter.solve(FilterProblem(a_nom, a_lo, a_hi, row_veh, row_c, row_d))
+        # A stopped vehicle cannot brake further: SUMO clamps speed at 0, so command what happens.
+        accel = np.maximum(result.accel, -snap.speed[ci] / self.dt)
+        c = self.counters
+        c["cav_steps"] += int(ci.size)
+        c["interventions"] += int(np.count_nonzero(result.intervened))
+        c["relaxed_steps"] += int(np.count_nonzero(result.status == FilterStatus.RELAXED))
+        c["fallback_steps"] += int(np.count_nonzero(result.status == FilterStatus.FALLBACK))
+        return result, a_nom, accel
+
+    # -- audit -------------------------------------------------------------------------------
+    def _audit(self, snap):
+        """Every pair of vehicles, SUMO's geometry (:mod:`sumo_pcbf.audit`)."""
+        reg, uid = self.registry, snap.uid
+        lane = snap.lane
+        lane_key = np.where(lane >= 0, self.rules.lane_key[np.maximum(lane, 0)], -1)
+        self.counters["vehicle_steps"] += len(snap.ids)
+        return self.audit.step(
+            candidates=self._near,
+            s=AuditInput(
+                time_s=snap.time_s,
+                uid=uid,
+                centre=snap.centre,
+                heading=snap.heading,
+                length=snap.length,
+                width=snap.width,
+                speed=snap.speed,
+                controlled=reg.designated[uid],
+                lane_key=lane_key,
+                emergency_decel=reg.emergency_decel[uid],
+                red_crossings=snap.red_crossings,
+            ),
+        )
+
+    def _remember(self, snap, pairs, alpha) -> None:
+        """Keep this step for the estimator of the next one."""
+        for_est = snap.controlled | snap.designated
+        self.prev = _Previous(
+            step=self.step_index,
+            uid=snap.uid,
+            centre=snap.centre,
+            velocity=snap.velocity,
+            heading=snap.heading,
+            speed=snap.speed,
+            length=snap.length,
+            pairs=pairs,
+            alpha=np.where(for_est[:, None], alpha, np.nan),
+        )
+        self.step_index += 1
+
+    def _record(self, snap, pairs, geo, alpha, a_nom, accel, result, unsafe) -> StepRecord:
+        n = len(snap.ids)
+        ci = np.flatnonzero(snap.controlled)
+        reg, uid = self.registry, snap.uid
+        a_nom_all = np.full(n, np.nan)
+        a_cmd_all = np.full(n, np.nan)
+        lo_all = np.full(n, np.nan)
+        hi_all = np.full(n, np.nan)
+        status_all = np.full(n, -1, dtype=np.int8)
+        if result is not None:
+            a_nom_all[ci], a_cmd_all[ci], status_all[ci] = a_nom, accel, result.status
+            lo_all[ci], hi_all[ci] = reg.a_min[uid[ci]], reg.a_max[uid[ci]]
+        listening = self.on_step is not None
+        if listening:
+            safety = snap.designated[pairs.ego] & (pairs.kind != PairKind.LANE_CHANGE)
+            both = safety & snap.designated[pairs.other]
+            pair_arrays = (
+                geo.h[safety],
+                geo.distance[safety],
+                geo.r[safety],
+                pairs.ego[safety],
+                pairs.other[safety],
+                both[safety],
+                pairs.kind[safety],
+            )
+        else:  # the pair arrays serve on_step callbacks only: skip the copies when nobody listens
+            empty_f, empty_i = np.zeros(0), np.zeros(0, np.intp)
+            pair_arrays = (
+                empty_f,
+                empty_f,
+                empty_f,
+                empty_i,
+                empty_i,
+                np.zeros(0, bool),
+                np.zeros(0, np.int8),
+            )
+        record = StepRecord(
+            snap.time_s,
+            snap.ids,
+            uid,
+            snap.controlled,
+            snap.lane,
+            snap.lanepos,
+            snap.front,
+            snap.speed,
+            snap.heading,
+            snap.length,
+            a_nom_all,
+            a_cmd_all,
+            status_all,
+            lo_all,
+            hi_all,
+            *pair_arrays,
+            alpha,
+            result,
+            self._yielding(snap),
+            snap.designated,
+            *unsafe,
+        )
+        if listening:
+            self.on_step(record)
+        return record
 
     def _update_estimator(self, uid_now: IntArray, speed_now: FloatArray, t: float) -> None:
         """Feed the estimator last step's samples: every controlled observer o watches each target j
@@ -667,8 +956,6 @@ class PcbfController:
         reg = self.registry
         # Realised acceleration of every vehicle still present: (v(t) - v(t-1)) / dt.
         # Arrays indexed by uid are kept across steps (O(vehicles now), not O(vehicles ever seen)).
-        reg.speed_now[uid_now] = speed_now
-        reg.seen_step[uid_now] = self.step_index
         here = reg.seen_step[prev.uid] == self.step_index
         a_real = np.where(here, (reg.speed_now[prev.uid] - prev.speed) / self.dt, np.nan)  # NaN: gone
         p = prev.pairs
@@ -699,7 +986,8 @@ class PcbfController:
         if not o_rep.size:
             return
         projected = p.kind[pk] == PairKind.LANE_CHANGE
-        xj, xk, r = self._pair_geometry(prev.centre, prev.heading, prev.length, j_rep, k_rep, projected)
+        g = pair_geometry(prev.centre, prev.heading, prev.length, self.r_safe, j_rep, k_rep, projected)
+        xj, xk, r = g.x_i, g.x_j, g.r
         s = style_samples(
             xj,
             prev.velocity[j_rep],
@@ -707,17 +995,22 @@ class PcbfController:
             a_real[j_rep],
             xk,
             prev.velocity[k_rep],
-            r + ROW_MARGIN_M,  # the radius j's rows use
+            r + self.row_margin,  # the radius j's rows use
             self.dt,
         )
         uj = prev.uid[j_rep]
         ctrl_j = reg.controlled[uj]
-        lo = np.where(ctrl_j, self.a_min, -reg.decel[uj])
-        hi = np.where(ctrl_j, self.a_max, reg.accel[uj])
+        lo = np.where(ctrl_j, reg.a_min[uj], -reg.decel[uj])
+        hi = np.where(ctrl_j, reg.a_max[uj], reg.accel[uj])
         sat = StyleEstimator.saturated(a_real[j_rep], lo, hi, self.estimator.config.saturation_tol)
         # A target coasting at exactly zero acceleration is cruising, not yielding to anyone; at
         # 0.01 s steps a few such samples can fit q weights to 1e-9 by accident.
         sat |= np.abs(a_real[j_rep]) < 1e-9
+        # A target that came to a stop could not brake as hard as its rows asked (SUMO keeps v >= 0).
+        sat |= reg.speed_now[uj] <= 1e-9
+        # Settled on its boundary (h within the rows' margin band): y is the discrete-time residual
+        # of steady following, not a style; such samples only pile up at one h.
+        sat |= s.h < (r + self.row_margin) ** 2 - r**2
         slots = self.estimator.slots(prev.uid[o_rep], uj)
         report = self.estimator.update(slots, s.h, s.y, sat, s.scale)
         self.counters["estimator_samples"] += int(o_rep.size)
@@ -768,7 +1061,3 @@ class PcbfController:
         for p in range(q):
             cols[f"true_alpha_{p + 1}"] = true_alpha[:, p]
         return cols
-
-    def true_kappa(self, u: int, h: float) -> float:
-        """kappa of a controlled vehicle's assigned style at h (for reports)."""
-        return float(kappa(self.style_alpha[self.registry.style[u]], h))

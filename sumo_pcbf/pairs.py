@@ -155,8 +155,6 @@ class LaneTable:
     _merge_partner: IntArray = field(init=False, repr=False)  # (R, n_lines) r-th partner line, -1 none
     _merge_end: FloatArray = field(init=False, repr=False)  # (R, n_lines) K at the merge point, +inf none
     _merge_shift: FloatArray = field(init=False, repr=False)  # (R, n_lines) K_end(partner) - K_end(line)
-    _change_line: IntArray = field(init=False, repr=False)  # (L,) line of change_target, -1 if none
-    _change_key0: FloatArray = field(init=False, repr=False)  # (L,) K at lanepos 0 of change_target
     # Pair matrix: column j holds pairs of kind _slot_kind[j] (module docstring, "Algorithm").
     _slot_kind: NDArray[np.int8] = field(init=False, repr=False)  # (n_slots,)
     _merge_slot: IntArray = field(init=False, repr=False)  # (R,) first MERGE column of partner rank r
@@ -210,16 +208,11 @@ class LaneTable:
         set_(self, "_merge_end", merge_end)
         set_(self, "_merge_shift", np.where(has_partner, line_end[np.maximum(partner, 0)] - line_end, 0.0))
 
-        has_target = self.change_target >= 0
-        target = np.where(has_target, self.change_target, 0)
-        set_(self, "_change_line", np.where(has_target, self.line[target], -1))
-        set_(self, "_change_key0", np.where(has_target, line_key0[self.line[target]] + self.s0[target], 0.0))
-
         # Columns: LEADER | FOLLOWER x (most feeds into one line, >= 1) | MERGE x 2 per partner line
         # (ordered pair) | LANE_CHANGE x 2 (ordered pair) if any lane must be left.
         feeds_into = np.bincount(down, minlength=n_lines)
         follower_width = max(1, int(feeds_into.max()) if feeds_into.size else 1)
-        change_width = 2 if np.any(has_target) else 0
+        change_width = 2  # lane changes a route needs are known only per vehicle (conflict_pairs)
         set_(self, "_merge_slot", 1 + follower_width + 2 * np.arange(merge_width))
         set_(self, "_change_slot", 1 + follower_width + 2 * merge_width)
         slot_kind = [PairKind.LEADER] + [PairKind.FOLLOWER] * follower_width
@@ -364,12 +357,15 @@ def conflict_pairs(
     lanepos: ArrayLike,
     egos: ArrayLike | None = None,
     horizon_m: float = 100.0,
+    change_target: ArrayLike | None = None,
 ) -> ConflictPairs:
     """The conflict pairs of every ego this step (definitions and algorithm: module docstring).
 
     ``lane`` (n,) lane indices into ``table`` (-1: not on the table, ignored); ``lanepos`` (n,) [m];
     ``egos`` (n,) bool mask of the vehicles whose pairs are wanted (default all); ``horizon_m`` [m]:
-    only pairs with ``|gap_m| <= horizon_m``.
+    only pairs with ``|gap_m| <= horizon_m``; ``change_target`` (n,) the lane each vehicle must change
+    to (-1: none), e.g. the lane changes its route needs; ``None``: the table's ``change_target`` of
+    the vehicle's lane.
     """
     lane = np.asarray(lane, dtype=np.intp)
     lanepos = np.asarray(lanepos, dtype=np.float64)
@@ -431,8 +427,14 @@ def conflict_pairs(
         _across_feeds(table, step)
     for rank in range(table._merge_slot.size):  # a loop over partner ranks (1 for two-line merges)
         _merges(table, step, rank, is_ego)
-    if table._change_slot < n_slots:
-        _lane_changes(table, step, vehicles, lanes, positions, is_ego)
+    if change_target is None:
+        targets = table.change_target[lanes]
+    else:
+        targets = np.asarray(change_target, dtype=np.intp)
+        if targets.shape != lane.shape:
+            raise ValueError(f"change_target must have shape {lane.shape}, got {targets.shape}")
+        targets = targets[vehicles]
+    _lane_changes(table, step, vehicles, targets, positions, is_ego)
     return _collect(table, step, is_ego)
 
 
@@ -501,24 +503,24 @@ def _lane_changes(
     table: LaneTable,
     step: _Step,
     vehicles: IntArray,
-    lanes: IntArray,
+    targets: IntArray,
     positions: FloatArray,
     is_ego: BoolArray | None,
 ) -> None:
-    """LANE_CHANGE: egos on a lane that must be left, projected onto the target lane's line."""
-    changing = table._change_line[lanes] >= 0
+    """LANE_CHANGE: egos that must change to lane ``targets`` (>= 0), projected onto its line."""
+    changing = targets >= 0
     if is_ego is not None:
         changing &= is_ego[vehicles]
     rows = changing.nonzero()[0]
     if rows.size == 0:
         return
-    lanes_changing = lanes[rows]
+    target = targets[rows]
     _answer(
         step,
         vehicles[rows],
         rows,
-        table._change_line[lanes_changing],
-        table._change_key0[lanes_changing] + positions[rows],
+        table.line[target],
+        table._lane_key0[target] + positions[rows],
         table._change_slot,
         min_key=None,
     )

@@ -31,6 +31,7 @@ from . import __version__
 from .cosim import PcbfController, StepRecord
 from .errors import SimulationError
 from .scenario import Scenario, load_scenario, scenario_to_dict
+from .sumo.sumocfg import read_sumocfg
 
 __all__ = ["SUMMARY_KEYS", "SUMMARY_NUMBERS", "RunResult", "run"]
 
@@ -49,6 +50,9 @@ SUMMARY_KEYS = (
     "r_safe_m",
     "safe_set_violations",
     "safe_set_violations_mixed",
+    "unsafe_entry_pair_steps",
+    "red_light_violations",
+    "emergency_stops",
     "infeasible_steps",
     "interventions",
     "throughput_veh_per_h",
@@ -71,6 +75,10 @@ SUMMARY_NUMBERS = (
     "junction_collisions",
     "teleports",
     "min_pair_h_m2",
+    "max_unsafe_entry_recovery_s",
+    "max_standing_s",
+    "max_standing_s_sumo",
+    "stop_row_steps",
     "controlled_pair_steps",
     "relaxed_steps",
     "fallback_steps",
@@ -181,16 +189,79 @@ def _throughput(path: Path, warmup_s: float, end_s: float) -> float:
     return float(total * 3600.0 / span) if span > 0 else float("nan")
 
 
-def _trip_means(path: Path, warmup_s: float) -> tuple[float, float, int]:
-    """Mean travel time and time loss [s] of the trips that departed after the warm-up."""
-    durations, losses = [], []
+def _trip_means(path: Path, warmup_s: float) -> tuple[float, float, int, int]:
+    """Mean travel time and time loss [s] of the trips that departed after the warm-up, their
+    number, and the number of trips that arrived after the warm-up."""
+    durations, losses, arrivals = [], [], 0
     for attrs in _iter_xml(path, "tripinfo"):
+        arrivals += float(attrs.get("arrival", -1)) >= warmup_s
         if float(attrs["depart"]) >= warmup_s:
             durations.append(float(attrs["duration"]))
             losses.append(float(attrs["timeLoss"]))
     if not durations:
-        return float("nan"), float("nan"), 0
-    return float(np.mean(durations)), float(np.mean(losses)), len(durations)
+        return float("nan"), float("nan"), 0, arrivals
+    return float(np.mean(durations)), float(np.mean(losses)), len(durations), arrivals
+
+
+def _per_hour(count: int, begin_s: float, end_s: float) -> float:
+    span = end_s - begin_s
+    return float(count * 3600.0 / span) if span > 0 else float("nan")
+
+
+@dataclass
+class _Inputs:
+    """What SUMO is given besides the scenario's own files, and where its outputs go."""
+
+    route_files: list[Path]
+    additional_files: list[Path]
+    outputs: dict[str, Path]
+    detector_output: Path | None
+    ballistic: bool
+
+
+def _sumo_inputs(scenario: Scenario, table, sumo_dir: Path) -> _Inputs:
+    """Route files (the scenario's, or generated from its flows), counting loops on every
+    ``network.count_edges`` edge, and the output files; whether SUMO runs the ballistic update."""
+    from .sumo.demand import write_detectors, write_routes
+
+    network, demand = scenario.network, scenario.demand
+    if demand.route_files or network.sumocfg is not None:
+        route_files = list(demand.route_files)
+    else:
+        route_files = [write_routes(scenario, sumo_dir / "demand.rou.xml")]
+    additional = list(demand.additional_files)
+    detector_output = None
+    if network.count_edges:
+        lanes = [lid for lid in table.lane_ids if not lid.startswith(":")]
+        by_edge = {
+            edge: [lid for lid in lanes if lid.rsplit("_", 1)[0] == edge] for edge in network.count_edges
+        }
+        missing = [edge for edge, found in by_edge.items() if not found]
+        if missing:
+            raise SimulationError(f"network.count_edges: {missing[0]!r} is not an edge of {network.net_file}")
+        detector_output = sumo_dir / "throughput.xml"
+        counting = [lid for found in by_edge.values() for lid in found]
+        additional.append(
+            write_detectors(
+                counting, network.throughput_pos_m, detector_output, sumo_dir / "detectors.add.xml"
+            )
+        )
+    outputs = {
+        "tripinfo": sumo_dir / "tripinfo.xml",
+        "summary": sumo_dir / "summary.xml",
+        "collisions": sumo_dir / "collisions.xml",
+    }
+    if not scenario.output.sumo_outputs:
+        outputs = {"tripinfo": outputs["tripinfo"]}  # still needed for travel times
+    options = dict(read_sumocfg(network.sumocfg).options) if network.sumocfg is not None else {}
+    args = list(scenario.simulation.sumo_args)
+    for k, arg in enumerate(args):
+        if arg.startswith("-"):
+            options[arg.lstrip("-")] = (
+                args[k + 1] if k + 1 < len(args) and not args[k + 1].startswith("-") else "true"
+            )
+    ballistic = str(options.get("step-method.ballistic", "false")).lower() in ("true", "1", "yes", "on", "x")
+    return _Inputs(route_files, additional, outputs, detector_output, ballistic)
 
 
 def _json_number(x: float) -> float | None:
@@ -215,7 +286,6 @@ def run(
     bad scenario and :class:`~sumo_pcbf.errors.SimulationError` when SUMO fails (outputs written so
     far are kept).
     """
-    from .sumo.demand import write_detectors, write_routes
     from .sumo.geometry import LaneGeometry
     from .sumo.lanegraph import build_lane_table
     from .sumo.session import SUMO_VERSION, SumoSession, find_binary, sumo_command
@@ -241,42 +311,20 @@ def run(
     net_file = scenario.network.net_file
     table = build_lane_table(net_file)
     geometry = LaneGeometry.from_net(net_file, table.lane_ids)
-    if scenario.demand.route_file is not None:
-        route_files = [scenario.demand.route_file]
-    else:
-        route_files = [write_routes(scenario, sumo_dir / "demand.rou.xml")]
-    tp_lanes = [
-        lid
-        for lid in table.lane_ids
-        if not lid.startswith(":") and lid.rsplit("_", 1)[0] == scenario.network.throughput_edge
-    ]
-    if not tp_lanes:
-        raise SimulationError(
-            f"network.throughput_edge {scenario.network.throughput_edge!r} is not an edge of {net_file}"
-        )
-    detector_out = sumo_dir / "throughput.xml"
-    additional = [
-        write_detectors(
-            tp_lanes, scenario.network.throughput_pos_m, detector_out, sumo_dir / "detectors.add.xml"
-        )
-    ]
-    outputs = {
-        "tripinfo": sumo_dir / "tripinfo.xml",
-        "summary": sumo_dir / "summary.xml",
-        "collisions": sumo_dir / "collisions.xml",
-    }
-    if not scenario.output.sumo_outputs and out_dir is not None:
-        outputs = {"tripinfo": sumo_dir / "tripinfo.xml"}  # still needed for travel times
+    inputs = _sumo_inputs(scenario, table, sumo_dir)
     command = sumo_command(
         find_binary("sumo-gui" if gui else "sumo"),
         net_file,
-        route_files,
-        additional,
+        inputs.route_files,
+        inputs.additional_files,
         sim_cfg.step_length_s,
         seed,
         sim_cfg.time_to_teleport_s,
-        sim_cfg.duration_s,
-        outputs,
+        sim_cfg.begin_s + sim_cfg.duration_s,
+        inputs.outputs,
+        sumocfg=scenario.network.sumocfg,
+        begin_s=sim_cfg.begin_s,
+        extra=sim_cfg.sumo_args,
     )
     if gui:
         command += ["--start", "--quit-on-end"]
@@ -285,7 +333,7 @@ def run(
     )
 
     session = SumoSession(command, use_traci=gui)
-    controller = PcbfController(scenario, table, geometry, seed, on_step=on_step)
+    controller = PcbfController(scenario, table, geometry, seed, on_step=on_step, ballistic=inputs.ballistic)
     keep_traj = scenario.output.trajectories
     traj = _TrajectoryWriter(base / "trajectories.parquet" if out_dir is not None else None, keep_traj)
     lane_ids = np.asarray(table.lane_ids, dtype=object)
@@ -339,7 +387,10 @@ def run(
         if out_dir is not None:
             estimates.to_parquet(base / "estimates.parquet", index=False)
         c = controller.counters
-        travel, loss, trips = _trip_means(outputs["tripinfo"], sim_cfg.warmup_s)
+        audit = controller.audit.finish(sim_cfg.begin_s + controller.step_index * sim_cfg.step_length_s)
+        count_from = sim_cfg.begin_s + sim_cfg.warmup_s
+        count_to = sim_cfg.begin_s + sim_cfg.duration_s
+        travel, loss, trips, arrivals = _trip_means(inputs.outputs["tripinfo"], count_from)
         summary: dict[str, Any] = {
             "status": status,
             "scenario": scenario.name,
@@ -358,12 +409,19 @@ def run(
             "collisions": len(collisions),
             "junction_collisions": junction_collisions,
             "teleports": teleports,
-            "min_pair_distance_m": _json_number(controller.min_pair_distance),
-            "min_pair_h_m2": _json_number(controller.min_pair_h),
+            "min_pair_distance_m": _json_number(audit.min_pair_distance_m),
+            "min_pair_h_m2": _json_number(audit.min_pair_h_m2),
             "r_safe_m": scenario.control.r_safe_m,
-            "safe_set_violations": c["safe_set_violations"],
-            "safe_set_violations_mixed": c["safe_set_violations_mixed"],
-            "controlled_pair_steps": c["controlled_pair_steps"],
+            "safe_set_violations": audit.safe_set_violations,
+            "safe_set_violations_mixed": audit.safe_set_violations_mixed,
+            "unsafe_entry_pair_steps": audit.unsafe_entry_pair_steps,
+            "max_unsafe_entry_recovery_s": audit.max_unsafe_entry_recovery_s,
+            "red_light_violations": audit.red_light_violations,
+            "emergency_stops": audit.emergency_stops,
+            "max_standing_s": audit.max_standing_s,
+            "max_standing_s_sumo": audit.max_standing_s_sumo,
+            "controlled_pair_steps": audit.controlled_pair_steps,
+            "stop_row_steps": c["stop_row_steps"],
             "infeasible_steps": c["relaxed_steps"] + c["fallback_steps"],
             "relaxed_steps": c["relaxed_steps"],
             "fallback_steps": c["fallback_steps"],
@@ -376,8 +434,11 @@ def run(
             if len(estimates)
             else 0,
             "throughput_veh_per_h": _json_number(
-                _throughput(detector_out, sim_cfg.warmup_s, sim_cfg.duration_s)
+                _throughput(inputs.detector_output, count_from, count_to)
+                if inputs.detector_output is not None
+                else _per_hour(arrivals, count_from, count_to)
             ),
+            "throughput_counted_at": list(scenario.network.count_edges) or "arrivals",
             "mean_travel_time_s": _json_number(travel),
             "mean_time_loss_s": _json_number(loss),
             "trips_after_warmup": trips,

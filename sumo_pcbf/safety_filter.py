@@ -22,21 +22,53 @@ Backends
     (it is set up again only when the batch outgrows its capacity). Every row is normalised to
     acceleration units and carries a slack ``s_k >= 0`` with an exact (L1) penalty ``rho * s_k``; when
     the rows are feasible and ``rho`` exceeds the multipliers the slack is zero and the answer is that
-    of the hard QP (tolerances 1e-10 with polishing: it matches ``exact`` to 1e-6 and better).
+    of the hard QP (tolerances 1e-10 with polishing: it matches ``exact`` to 1e-6 and better). For
+    ``dim == 1`` it is given only the rows the policy below keeps, so it solves the same problem.
 
 What happens when the rows cannot all be met
 --------------------------------------------
-No backend ever returns a non-finite or out-of-bounds acceleration; every vehicle gets a status:
+No backend ever returns a non-finite or out-of-bounds acceleration, and every vehicle gets a status.
+For ``dim == 1`` both backends apply ONE policy and ONE classification (same status at every vehicle,
+same acceleration to solver accuracy). With ``eps = C_EPS`` the rows of vehicle ``i`` split into
 
-``OPTIMAL``  all rows and bounds hold.
-``RELAXED``  some rows could not be met, and the filter kept the bounds and relaxed rows:
-             ``exact`` keeps every row of a neighbour *ahead* (upper bounds) and relaxes the rows of
-             neighbours behind, taking ``a = hi`` (closest to them); ``osqp`` takes the least total
-             normalised violation (L1 slack). A row with ``c = 0`` and ``d < 0`` (the ego's
-             acceleration cannot change it) is always relaxed.
-``FALLBACK`` even the rows ahead cannot be met within the bounds (or the input/solver failed): the
-             vehicle gets its fallback acceleration, by default ``a_min`` -- maximum braking toward the
-             conflict ahead.
+    A_i = {k : c_k >  eps}    rows *ahead*:  met by braking,       c_k a <= d_k  <=>  a <= d_k / c_k
+    B_i = {k : c_k < -eps}    rows *behind*: met by accelerating,  c_k a <= d_k  <=>  a >= d_k / c_k
+    Z_i = {k : |c_k| <= eps}  rows the ego cannot influence: taken as c_k = 0, so they hold for
+                              every a when d_k >= 0 and for none when d_k < 0
+
+The sign of ``c`` is the "ahead" test: a P-CBF row has ``c_k = 2 dt (x_j - x_i) . e_i`` (see
+``pcbf.pair_rows``), positive exactly when neighbour ``j`` (or a standing obstacle) lies ahead along
+the ego's heading, so no separate flag is needed (and a flag that disagreed with the sign of ``c`` would
+ask to keep a row that braking cannot meet). With
+
+    hi_i = min(a_max,i, min_{k in A_i} d_k / c_k),    lo_i = max(a_min,i, max_{k in B_i} d_k / c_k)
+
+the policy is, in this order of precedence:
+
+``FALLBACK``  ``hi_i < a_min,i`` (the rows ahead cannot be met even at maximum braking), or the
+              vehicle's input is broken (non-finite ``a_nom``, non-finite ``c_k`` or NaN ``d_k``):
+              ``a_i = fallback_i``, by default ``a_min,i`` -- maximum braking, the acceleration closest
+              to meeting the rows ahead. No row is kept.
+``OPTIMAL``   ``lo_i <= hi_i`` and every row of ``Z_i`` has ``d_k >= 0``: ``a_i = clip(a_nom,i, lo_i,
+              hi_i)``, the exact solution of the QP. Every row is kept.
+``RELAXED``   otherwise:
+              (a) ``lo_i > hi_i >= a_min,i``: the rows *behind* are dropped and the rows ahead kept,
+              ``a_i = clip(a_nom,i, a_min,i, hi_i)`` -- the QP with the rows of ``A_i`` and ``Z_i``
+              only (not "as close to the followers as possible": a dropped row has no say). In a
+              cooperative batch the follower holds the same pair as a row ahead, which it keeps.
+              (b) ``lo_i <= hi_i`` but some row of ``Z_i`` has ``d_k < 0`` (no acceleration changes
+              it): that row is ignored, every other row kept, ``a_i = clip(a_nom,i, lo_i, hi_i)``.
+
+A kept row holds at the answer (to rounding; the OSQP backend post-checks it to ``row_tol``); a dropped
+row shows in ``residual`` and ``slack``. ``exact`` evaluates this in closed form; ``osqp`` computes the
+same classification from the same closed-form bounds, gives OSQP only the kept rows (feasible by
+construction, so the slacks stay at zero), takes the statuses from the classification and the
+fallbacks from the policy; should OSQP fail or break a kept row by more than ``row_tol``, that
+vehicle gets the closed-form answer instead, counted in ``info["osqp_replaced"]``.
+
+For ``dim == 2`` (``osqp`` only) there is no ahead/behind split: OSQP takes the least total
+normalised violation (L1 slack) and the vehicle is ``RELAXED`` where slack was used, ``FALLBACK`` (the
+box-clipped ``fallback``) where a row is broken without slack, the input is broken or the solver fails.
 
 ``slack`` is the largest row residual ``max(c . a - d, 0)`` of each vehicle, in the rows' own units
 (for P-CBF rows, m^2/s: how much the condition ``hdot + kappa(h) >= 0`` is violated by).
@@ -233,8 +265,59 @@ def _diagnose(
     return FilterResult(accel, status, intervened, active, slack, residual, backend, info or {})
 
 
+@dataclass(frozen=True)
+class _Policy1D:
+    """The infeasibility policy of the module docstring, evaluated in closed form (``dim == 1``)."""
+
+    accel: FloatArray  # (n,) the policy's answer, inside the bounds
+    status: NDArray[np.int8]  # (n,) FilterStatus values
+    kept: BoolArray  # (m,) rows the answer must meet
+    fallback: BoolArray  # (n,) vehicles on FALLBACK
+
+
+def _policy_1d(problem: FilterProblem) -> _Policy1D:
+    """Classify every vehicle and compute its answer: O(n + m) numpy work, no Python loop."""
+    n, m = problem.n, problem.m
+    a_nom = problem.a_nom.reshape(n)
+    a_min = problem.a_min.reshape(n)
+    a_max = problem.a_max.reshape(n)
+    veh, c, d = problem.row_vehicle, problem.row_c.reshape(m), problem.row_d
+    ahead = c > C_EPS  # upper bounds a <= d/c: met by braking
+    behind = c < -C_EPS  # lower bounds a >= d/c: met by accelerating
+    flat = ~(ahead | behind)  # no control authority (also NaN c: broken below)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        bound = d / c
+    hi_rows = np.full(n, np.inf)
+    lo_rows = np.full(n, -np.inf)
+    np.minimum.at(hi_rows, veh[ahead], bound[ahead])
+    np.maximum.at(lo_rows, veh[behind], bound[behind])
+    flat_ok = flat & (d >= 0)
+    flat_unmet = np.zeros(n, dtype=bool)
+    flat_unmet[veh[flat & ~flat_ok]] = True
+    broken = np.zeros(n, dtype=bool)
+    broken[veh[~(np.isfinite(c) & ~np.isnan(d))]] = True
+    broken |= ~np.isfinite(a_nom)
+
+    lo = np.maximum(a_min, lo_rows)
+    hi = np.minimum(a_max, hi_rows)
+    fallback = ~(hi >= a_min) | broken  # the rows ahead cannot be met within the bounds
+    feasible = (lo <= hi) & ~fallback  # every row ahead and behind can be met
+    status = np.full(n, FilterStatus.RELAXED, dtype=np.int8)
+    status[feasible & ~flat_unmet] = FilterStatus.OPTIMAL
+    status[fallback] = FilterStatus.FALLBACK
+    # OPTIMAL and RELAXED (b): clip to [lo, hi]; RELAXED (a): drop the rows behind, clip to [a_min, hi].
+    floor = np.where(feasible, lo, a_min)
+    with np.errstate(invalid="ignore"):
+        accel = np.clip(a_nom, floor, np.maximum(floor, hi))
+    accel = np.where(fallback, problem.fallback_accel().reshape(n), accel)
+    # Keep the box exactly even where the fallback or a bound came from rounding.
+    accel = np.clip(accel, a_min, a_max)
+    kept = ~fallback[veh] & (ahead | (behind & feasible[veh]) | flat_ok)
+    return _Policy1D(accel, status, kept, fallback)
+
+
 class ExactFilter:
-    """Closed-form batched solver of the one-variable QP (see the module docstring)."""
+    """Closed-form batched solver of the one-variable QP and its policy (see the module docstring)."""
 
     name = "exact"
 
@@ -242,38 +325,9 @@ class ExactFilter:
         """Solve every vehicle's QP at once: O(n + m) numpy work, no Python loop over vehicles."""
         if problem.dim != 1:
             raise ValueError("the exact backend solves 1-D accelerations only; use backend='osqp'")
-        n = problem.n
-        veh, c, d = problem.row_vehicle, problem.row_c, problem.row_d
-        upper = c > C_EPS
-        lower = c < -C_EPS
-        flat = ~(upper | lower)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            bound = d / c
-        hi_rows = np.full(n, np.inf)
-        lo_rows = np.full(n, -np.inf)
-        np.minimum.at(hi_rows, veh[upper], bound[upper])
-        np.maximum.at(lo_rows, veh[lower], bound[lower])
-        # A row the ego cannot influence (c = 0) that already fails, or a NaN anywhere, cannot be met.
-        unmet_flat = np.zeros(n, dtype=bool)
-        unmet_flat[veh[flat & ~(d >= 0)]] = True
-        broken = np.zeros(n, dtype=bool)
-        broken[veh[~(np.isfinite(c) & ~np.isnan(d))]] = True
-        broken |= ~np.isfinite(problem.a_nom)
-
-        lo = np.maximum(problem.a_min, lo_rows)
-        hi = np.minimum(problem.a_max, hi_rows)
-        feasible = lo <= hi
-        ahead_ok = hi >= problem.a_min  # the rows of neighbours ahead can be met within the bounds
-
-        accel = np.where(feasible, np.clip(problem.a_nom, lo, np.maximum(lo, hi)), hi)
-        status = np.where(feasible & ~unmet_flat, FilterStatus.OPTIMAL, FilterStatus.RELAXED).astype(np.int8)
-        fail = (~feasible & ~ahead_ok) | broken
-        if np.any(fail):
-            accel = np.where(fail, problem.fallback_accel(), accel)
-            status[fail] = FilterStatus.FALLBACK
-        # Keep the box exactly even where the fallback or a bound came from rounding.
-        accel = np.clip(accel, problem.a_min, problem.a_max)
-        return _diagnose(problem, accel, status, self.name)
+        policy = _policy_1d(problem)
+        accel = policy.accel.reshape(problem.a_nom.shape)
+        return _diagnose(problem, accel, policy.status, self.name)
 
 
 @contextlib.contextmanager
@@ -316,8 +370,8 @@ class OsqpFilter:
     max_iter : OSQP iteration limit.
     rho_factor : the L1 penalty is ``rho = rho_factor * (1 + 2 max|a|)``, above the largest possible
         multiplier of a normalised 1-D row (``2 |a - a_nom|``).
-    row_tol : [m/s^2] post-check tolerance; an answer violating an unrelaxed row (or the bounds) by
-        more is replaced by the fallback (1-D: the closed-form answer; 2-D: ``fallback_accel``).
+    row_tol : [m/s^2] post-check tolerance; an answer violating a kept row by more is replaced (1-D:
+        by the policy's closed-form answer, status unchanged; 2-D: by ``fallback_accel``, FALLBACK).
     """
 
     name = "osqp"
@@ -423,7 +477,10 @@ class OsqpFilter:
 
     # -- solve -------------------------------------------------------------------------------
     def solve(self, problem: FilterProblem) -> FilterResult:
-        """Solve the batch with OSQP; status checked on every solve and rows post-checked."""
+        """Solve the batch with OSQP; status checked on every solve and rows post-checked.
+
+        ``dim == 1``: the module's policy classifies the vehicles first; OSQP gets the kept rows only.
+        """
         n, m, dim = problem.n, problem.m, problem.dim
         veh = problem.row_vehicle
         counts = np.bincount(veh, minlength=n) if m else np.zeros(n, dtype=np.intp)
@@ -440,9 +497,13 @@ class OsqpFilter:
         good_row = np.all(np.isfinite(c), axis=1) & ~np.isnan(d)
         cnorm = np.linalg.norm(c, axis=1)
         live = good_row & (cnorm > C_EPS)
+        # 1-D: the shared policy decides statuses and which rows hold; OSQP solves with those only.
+        # 2-D: every row, a c = 0 row with d < 0 included (its slack makes the vehicle RELAXED).
+        policy = _policy_1d(problem) if dim == 1 else None
+        given = live if policy is None else live & policy.kept
         scale = np.where(live, cnorm, 1.0)
-        cn = np.where(live[:, None], c / scale[:, None], 0.0)
-        dn = np.where(good_row, d / scale, np.inf)
+        cn = np.where(given[:, None], c / scale[:, None], 0.0)
+        dn = np.where(given if policy is not None else good_row, d / scale, np.inf)
 
         # Slot of each row: k-th row of its vehicle (rows need not be sorted).
         order = np.argsort(veh, kind="stable")
@@ -490,18 +551,12 @@ class OsqpFilter:
             # Escalate when a solve used slack: the L1 penalty may have been below a multiplier
             # (near-parallel planar rows can have large ones). A 10x penalty, warm started, up to
             # three times; a solve that then fails to converge is dropped for the last good one.
-            # Truly infeasible rows keep their slack and are RELAXED: in 1-D the closed form tells
-            # which vehicles are infeasible, so only slack on a feasible one escalates.
-            closed_form = ExactFilter().solve(problem) if dim == 1 else None
-            feasible_1d = None if closed_form is None else closed_form.status == FilterStatus.OPTIMAL
+            # In 1-D the rows given are feasible by construction, so any slack there escalates;
+            # slack on a c = 0 row (2-D) does not: no penalty can lower it.
             for _ in range(3):
                 if res.info.status_val != osqp.SolverStatus.OSQP_SOLVED:
                     break
-                used = np.zeros(n, dtype=bool)
-                used[veh[x[n_a:][slot] > self.row_tol]] = True
-                if feasible_1d is not None:
-                    used &= feasible_1d
-                if not np.any(used):
+                if not np.any(given & (x[n_a:][slot] > self.row_tol)):
                     break
                 q[n_a:] = rho * 10.0
                 self._solver.update(q=q)
@@ -511,10 +566,28 @@ class OsqpFilter:
                 res, rho, x = again, rho * 10.0, np.array(again.x, dtype=np.float64)
 
         solved = res.info.status_val == osqp.SolverStatus.OSQP_SOLVED
-        accel = x[: n * dim].reshape(n, dim) if solved else np.zeros((n, dim))
-        accel = np.clip(np.where(np.isfinite(accel), accel, 0.0), a_min, a_max)
-        if dim == 1:
+        raw = x[: n * dim].reshape(n, dim) if solved else np.full((n, dim), np.nan)
+        finite = np.all(np.isfinite(raw), axis=1)
+        accel = np.clip(np.where(np.isfinite(raw), raw, 0.0), a_min, a_max)
+        info = {
+            "osqp_status": float(res.info.status_val),
+            "osqp_iter": float(res.info.iter),
+            "osqp_polish": float(res.info.status_polish),
+            "rho": rho,
+        }
+        if policy is not None:
             accel = accel.reshape(n)
+            status = policy.status
+            # Post-check the kept rows in acceleration units; a vehicle whose OSQP answer breaks one
+            # (or that OSQP did not solve) gets the closed form. FALLBACK vehicles get the fallback.
+            with np.errstate(invalid="ignore"):
+                viol = (c[:, 0] * accel[veh] - d) / scale
+            bad = ~finite
+            bad[veh[given & ~(viol <= self.row_tol)]] = True
+            bad &= ~policy.fallback
+            accel = np.where(bad | policy.fallback, policy.accel, accel)
+            info["osqp_replaced"] = float(np.count_nonzero(bad))
+            return _diagnose(problem, accel.reshape(problem.a_nom.shape), status, self.name, info)
 
         status = np.full(n, FilterStatus.OPTIMAL, dtype=np.int8)
         result = _diagnose(problem, accel, status, self.name)
@@ -531,34 +604,12 @@ class OsqpFilter:
         broken[veh[~good_row]] = True
         broken |= ~np.all(np.isfinite(a_nom), axis=1)
         relaxed = violated & slack_used & ~broken
-        fail = (violated & ~slack_used) | broken | (not solved)
+        fail = (violated & ~slack_used) | broken | (not solved) | ~finite
         status[relaxed] = FilterStatus.RELAXED
         if np.any(fail):
-            if dim == 1 and not np.all(broken[fail]):
-                # OSQP did not give a trustworthy answer for these vehicles: the closed form does.
-                exact = closed_form.accel
-                fb = np.where(broken, problem.fallback_accel(), exact)
-            else:
-                fb = problem.fallback_accel()
-            accel = np.where(fail if dim == 1 else fail[:, None], fb, accel)
+            accel = np.where(fail[:, None], problem.fallback_accel(), accel)
             status[fail] = FilterStatus.FALLBACK
-            result = _diagnose(problem, accel, status, self.name)
-        info = {
-            "osqp_status": float(res.info.status_val),
-            "osqp_iter": float(res.info.iter),
-            "osqp_polish": float(res.info.status_polish),
-            "rho": rho,
-        }
-        return FilterResult(
-            result.accel,
-            status,
-            result.intervened,
-            result.active,
-            result.slack,
-            result.residual,
-            self.name,
-            info,
-        )
+        return _diagnose(problem, accel, status, self.name, info)
 
 
 def make_filter(backend: Literal["exact", "osqp"] = "exact", **options: float) -> SafetyFilter:

@@ -4,16 +4,18 @@ The schema (every key optional unless marked; scenarios/README.md is the full re
 defaults, units and meaning)::
 
     name, description
-    [network]          net_file (required), throughput_edge, throughput_pos_m
-    [simulation]       step_length_s, duration_s, warmup_s, seed, time_to_teleport_s
-    [demand]           route_file
+    [network]          net_file (required unless sumocfg names one), sumocfg, throughput_edge,
+                       count_edges, throughput_pos_m
+    [simulation]       step_length_s, begin_s, duration_s, warmup_s, seed, time_to_teleport_s,
+                       sumo_args
+    [demand]           route_file, route_files, additional_files
     [[demand.flows]]   id, route, vehs_per_hour (all three required), vtype, depart_lane,
                        depart_speed, arrivals
     [demand.vtypes.<name>]  length_m, min_gap_m, accel_mps2, decel_mps2, emergency_decel_mps2,
                        max_speed_mps, sigma, tau_s, speed_factor, speed_dev, car_follow_model,
                        color, extra
     [control]          controller, penetration, r_safe_m, a_min_mps2, a_max_mps2, horizon_m,
-                       backend, cbf_gamma
+                       backend, cbf_gamma, vehicle_styles, vtypes
     [[control.styles]] name, alpha, probability (all required)
     [nominal]          desired_speed, gain_per_s, accel_mps2, decel_mps2, time_gap_s,
                        standstill_gap_m, gap_gain_per_s2, speed_gain_per_s
@@ -24,7 +26,15 @@ defaults, units and meaning)::
 :func:`load_scenario` reads a file, applies ``--set dotted.key=VALUE`` overrides
 (:func:`parse_override`, :func:`apply_overrides`) and validates the result into frozen dataclasses
 (:class:`Scenario` and its parts). Relative paths resolve against the scenario file's folder and are
-stored absolute. Every problem with user input is a :class:`~sumo_pcbf.errors.ScenarioError` whose
+stored absolute.
+
+A SUMO configuration (``network.sumocfg``, or ``load_scenario(..., sumocfg=FILE)``, the command
+line's ``--sumocfg``) supplies the network, the route and additional files and the simulation
+values it sets (step length, begin/end, teleporting, seed); precedence: ``--set`` > the
+configuration > the scenario file > the defaults (see :func:`load_scenario`). It is read by
+:func:`sumo_pcbf.sumo.sumocfg.read_sumocfg` (plain XML, no SUMO needed).
+
+Every problem with user input is a :class:`~sumo_pcbf.errors.ScenarioError` whose
 one-line message names the file and the dotted key, e.g.
 ``scenarios/x.toml: control.penetraton: unknown key (did you mean 'penetration'?)``.
 
@@ -51,13 +61,16 @@ from typing import Any
 from ._data import default_scenario_path
 from .errors import ScenarioError
 from .pcbf import validate_alpha
+from .sumo.sumocfg import OPTION_SYNONYMS, SumoConfig, read_sumocfg
 
 __all__ = [
     "ADAPTIVE_CONTROLLERS",
     "ARRIVALS",
     "BACKENDS",
     "CONTROLLERS",
+    "SCENARIO_SUMO_OPTIONS",
     "STYLE_CONTROLLERS",
+    "SUMO_DEFAULT_VTYPES",
     "AdaptiveConfig",
     "ControlConfig",
     "DemandConfig",
@@ -71,6 +84,7 @@ __all__ = [
     "StyleConfig",
     "VTypeConfig",
     "apply_overrides",
+    "describe_scenario",
     "load_scenario",
     "parse_override",
     "scenario_from_dict",
@@ -85,6 +99,31 @@ BACKENDS: tuple[str, ...] = ("exact", "osqp")
 ARRIVALS: tuple[str, ...] = ("random", "regular")
 # Style probabilities are user-typed decimals (0.3 + 0.7 is not exactly 1 in binary).
 PROBABILITY_SUM_TOL = 1e-9
+# SUMO options that scenario keys set: simulation.sumo_args may not pass them a second time
+# (SUMO refuses an option given twice, and the plugin must know these values).
+SCENARIO_SUMO_OPTIONS: dict[str, str] = {
+    "configuration-file": "network.sumocfg",
+    "net-file": "network.net_file",
+    "route-files": "demand.route_files",
+    "additional-files": "demand.additional_files",
+    "step-length": "simulation.step_length_s",
+    "begin": "simulation.begin_s",
+    "end": "simulation.duration_s",
+    "seed": "simulation.seed",
+    "time-to-teleport": "simulation.time_to_teleport_s",
+}
+# Vehicle types every SUMO run knows without a <vType>.
+SUMO_DEFAULT_VTYPES: frozenset[str] = frozenset(
+    {
+        "DEFAULT_VEHTYPE",
+        "DEFAULT_PEDTYPE",
+        "DEFAULT_BIKETYPE",
+        "DEFAULT_CONTAINERTYPE",
+        "DEFAULT_TAXITYPE",
+        "DEFAULT_RAILTYPE",
+    }
+)
+_NUMBER = re.compile(r"-[0-9.][0-9.eE+-]*")  # "-1" after an option is a value, not an option
 
 
 # --- The validated scenario -------------------------------------------------------------------
@@ -94,13 +133,22 @@ class NetworkConfig:
 
     Attributes:
         net_file: The ``.net.xml`` file (absolute).
-        throughput_edge: Edge whose vehicles passing ``throughput_pos_m`` count as throughput.
-        throughput_pos_m: Position of the counting line on that edge [m from its start].
+        throughput_edge: An edge whose vehicles passing ``throughput_pos_m`` count as throughput,
+            or ``None`` (then ``count_edges`` alone decides).
+        throughput_pos_m: Position of the counting line on every counting edge [m from its start].
+        count_edges: Every edge with a counting line (E1 loops on each of its lanes), in order:
+            ``throughput_edge`` first when given, then ``[network] count_edges``, without repeats.
+            Empty: no counting lines; throughput is then arrivals per hour after the warm-up.
+        sumocfg: The SUMO configuration the run is based on (absolute), or ``None``. The run
+            passes it to SUMO (``-c``) for its further options; what the scenario holds
+            (net, route and additional files, step, begin/end, teleport, seed) is already merged.
     """
 
     net_file: Path
-    throughput_edge: str
+    throughput_edge: str | None
     throughput_pos_m: float
+    count_edges: tuple[str, ...] = ()
+    sumocfg: Path | None = None
 
 
 @dataclass(frozen=True)
@@ -109,10 +157,14 @@ class SimulationConfig:
 
     Attributes:
         step_length_s: Simulation (and control) step [s].
-        duration_s: Simulated time [s].
-        warmup_s: Time at the start excluded from the statistics [s].
+        duration_s: Simulated time [s], from ``begin_s`` (SUMO's ``--end`` is
+            ``begin_s + duration_s``).
+        warmup_s: Time after ``begin_s`` excluded from the statistics [s].
         seed: Random seed of SUMO and of every random choice of the plugin.
         time_to_teleport_s: SUMO's ``--time-to-teleport`` [s]; -1 disables teleporting.
+        begin_s: SUMO's ``--begin`` [s]: the simulation clock at the first step.
+        sumo_args: Further SUMO command-line arguments, passed through verbatim (after the
+            run's own ones).
     """
 
     step_length_s: float
@@ -120,6 +172,8 @@ class SimulationConfig:
     warmup_s: float
     seed: int
     time_to_teleport_s: float
+    begin_s: float = 0.0
+    sumo_args: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -172,17 +226,26 @@ class FlowConfig:
 
 @dataclass(frozen=True)
 class DemandConfig:
-    """``[demand]``: the traffic, either ``flows`` or a SUMO ``route_file`` (not both).
+    """``[demand]``: the traffic, either ``flows`` or SUMO route files (not both).
 
     Attributes:
-        route_file: A SUMO route file (absolute) that defines the whole demand, or ``None``.
-        flows: The flows (empty when ``route_file`` is given).
-        vtypes: Vehicle types by name.
+        route_files: SUMO route files (absolute) that define the whole demand, in the order SUMO
+            loads them; empty when the demand is ``flows``.
+        flows: The flows (empty when there are route files or a SUMO configuration).
+        vtypes: Vehicle types by name (written for ``flows``; with route files they are the
+            limits the estimator assumes for the route files' vTypes of the same name).
+        additional_files: SUMO additional files (absolute), loaded after the route files.
     """
 
-    route_file: Path | None
+    route_files: tuple[Path, ...]
     flows: tuple[FlowConfig, ...]
     vtypes: dict[str, VTypeConfig]
+    additional_files: tuple[Path, ...] = ()
+
+    @property
+    def route_file(self) -> Path | None:
+        """The first route file, or ``None`` (kept from when there could be only one)."""
+        return self.route_files[0] if self.route_files else None
 
 
 @dataclass(frozen=True)
@@ -218,6 +281,8 @@ class ControlConfig:
         styles: The P-CBF styles (probabilities sum to 1).
         vehicle_styles: Vehicle id -> style name: these vehicles are controlled with that style,
             whatever the penetration draw (scripted experiments such as the paper's).
+        vtypes: The vType ids whose vehicles may be controlled; the penetration is the share
+            drawn among those vehicles. Empty: every vType.
     """
 
     controller: str
@@ -230,6 +295,7 @@ class ControlConfig:
     cbf_gamma: float
     styles: tuple[StyleConfig, ...]
     vehicle_styles: dict[str, str] = field(default_factory=dict)
+    vtypes: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -547,6 +613,85 @@ def _edge_list(value: object, ctx: _Context) -> tuple[str, ...]:
     return tuple(value)
 
 
+def _optional_name(value: object, ctx: _Context) -> str | None:
+    # An empty string is the TOML way to say "none" (TOML has no null).
+    text = _string()(value, ctx)
+    if not text:
+        return None
+    if not text.strip():
+        raise _Invalid('must not be blank ("" means none)')
+    return text
+
+
+def _name_list(what: str, article: str = "a") -> _Check:
+    """A list of distinct non-empty strings (edge ids, vType ids); ``[]`` is allowed."""
+
+    def check(value: object, ctx: _Context) -> tuple[str, ...]:
+        if not isinstance(value, list):
+            raise _Invalid(f"expected a list of {what}s, got {_show(value)}")
+        first: dict[str, int] = {}
+        for index, name in enumerate(value):
+            if not isinstance(name, str) or not name.strip():
+                raise _Invalid(
+                    f"expected {article} {what} (a non-empty string), got {_show(name)}", at=f"[{index}]"
+                )
+            if name in first:
+                raise _Invalid(f"{name!r} is listed twice (also [{first[name]}])", at=f"[{index}]")
+            first[name] = index
+        return tuple(value)
+
+    return check
+
+
+def _file_list(value: object, ctx: _Context) -> tuple[Path, ...]:
+    """Files as a list, or as SUMO writes them: one string, comma-separated (``"a.rou.xml,b.rou.xml"``)."""
+    if isinstance(value, str):
+        if not value.strip():
+            return ()
+        names = [part.strip() for part in value.split(",")]
+        if any(not name for name in names):
+            raise _Invalid(f"empty file name in {value!r} (files are separated by commas)")
+        entries: list[tuple[str, str]] = [(name, "") for name in names]
+    elif isinstance(value, list):
+        entries = []
+        for index, name in enumerate(value):
+            if not isinstance(name, str) or not name.strip():
+                raise _Invalid(
+                    f"expected a file name (a non-empty string), got {_show(name)}", at=f"[{index}]"
+                )
+            entries.append((name, f"[{index}]"))
+    else:
+        raise _Invalid(f"expected a list of files or a comma-separated string, got {_show(value)}")
+    files: list[Path] = []
+    for name, at in entries:
+        try:
+            path = _existing_file(name, ctx)
+        except _Invalid as bad:
+            raise _Invalid(bad.problem, at=at) from None
+        if path in files:
+            raise _Invalid(f"{_display_path(path)} is listed twice", at=at)
+        files.append(path)
+    return tuple(files)
+
+
+def _sumo_args(value: object, ctx: _Context) -> tuple[str, ...]:
+    if not isinstance(value, list):
+        raise _Invalid(f"expected a list of strings (SUMO command-line arguments), got {_show(value)}")
+    for index, argument in enumerate(value):
+        if not isinstance(argument, str):
+            raise _Invalid(f"expected a string, got {_show(argument)}", at=f"[{index}]")
+        if not argument.strip():
+            raise _Invalid("must not be empty", at=f"[{index}]")
+        if argument.startswith("-") and not _NUMBER.fullmatch(argument):
+            option = argument.lstrip("-").split("=", 1)[0]
+            option = OPTION_SYNONYMS.get(option, option)
+            if option in SCENARIO_SUMO_OPTIONS:
+                raise _Invalid(
+                    f"{argument!r} is set by {SCENARIO_SUMO_OPTIONS[option]}; set it there", at=f"[{index}]"
+                )
+    return tuple(value)
+
+
 def _alpha(value: object, ctx: _Context) -> tuple[float, ...]:
     if not isinstance(value, list):
         raise _Invalid(f"expected a list of numbers (the P-CBF weights), got {_show(value)}")
@@ -660,24 +805,30 @@ _SCHEMA = _Table(
         "description": _Key(_string(), ""),
         "network": _Table(
             {
-                "net_file": _Key(_existing_file),
-                "throughput_edge": _Key(_string(nonempty=True), "main_out"),
+                "net_file": _Key(_existing_file),  # required; a SUMO configuration may supply it
+                "sumocfg": _Key(_optional_file, None),
+                "throughput_edge": _Key(_optional_name, None),
+                "count_edges": _Key(_name_list("edge id", "an"), None),  # None: [throughput_edge] or []
                 "throughput_pos_m": _positive(100.0),
             }
         ),
         "simulation": _Table(
             {
                 "step_length_s": _Key(_number(gt=0.0, le=1.0), 0.1),
+                "begin_s": _Key(_number(ge=0.0), 0.0),
                 "duration_s": _positive(600.0),
                 "warmup_s": _Key(_number(ge=0.0), 120.0),
                 # SUMO reads --seed as a 32-bit signed integer.
                 "seed": _Key(_integer(ge=0, le=2**31 - 1), 42),
                 "time_to_teleport_s": _Key(_teleport, 300.0),
+                "sumo_args": _Key(_sumo_args, ()),
             }
         ),
         "demand": _Table(
             {
                 "route_file": _Key(_optional_file, None),
+                "route_files": _Key(_file_list, None),  # None: absent (route_file may be given)
+                "additional_files": _Key(_file_list, ()),
                 "flows": _ArrayOf(_FLOW),
                 "vtypes": _MapOf(_VTYPE, what="vtype", default=lambda: {"car": {}}),
             }
@@ -694,6 +845,7 @@ _SCHEMA = _Table(
                 "cbf_gamma": _positive(0.5),
                 "styles": _ArrayOf(_STYLE),
                 "vehicle_styles": _MapOf(_Key(_string(nonempty=True)), what="vehicle"),
+                "vtypes": _Key(_name_list("vType id"), ()),
             }
         ),
         "nominal": _Table(
@@ -1005,6 +1157,45 @@ def _read_network_edges(path: Path) -> dict[str, float]:
     return edges
 
 
+def _close(word: str, options: Iterable[str]) -> str:
+    """`` (did you mean 'a', 'b' or 'c'?)`` with up to three close matches, else ``""``."""
+    matches = difflib.get_close_matches(word, list(options), n=3, cutoff=0.6)
+    if not matches:
+        return ""
+    quoted = [repr(match) for match in matches]
+    listed = quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " or " + quoted[-1]
+    return f" (did you mean {listed}?)"
+
+
+def _declared_vtypes(files: Iterable[Path]) -> set[str] | None:
+    """The ids of every ``<vType>`` and ``<vTypeDistribution>`` in SUMO route/additional files.
+
+    ``None`` when a file cannot be read as XML: SUMO reports that itself when it loads the file.
+    """
+    found: set[str] = set()
+    for path in files:
+        opener = gzip.open if path.suffix == ".gz" else open
+        try:
+            with opener(path, "rb") as stream:
+                for _event, element in ET.iterparse(stream, events=("end",)):
+                    if element.tag in ("vType", "vTypeDistribution") and element.get("id"):
+                        found.add(element.get("id", ""))
+                    if element.tag not in ("vType", "vTypeDistribution"):
+                        element.clear()  # big route files: keep memory flat
+        except (ET.ParseError, OSError, EOFError):
+            return None
+    return found
+
+
+def _demand_vtypes(demand: DemandConfig) -> set[str] | None:
+    """The vType ids vehicles of this demand can have (``None``: unknown, no check)."""
+    declared = _declared_vtypes(demand.route_files + demand.additional_files)
+    if declared is None:
+        return None
+    own = set(demand.vtypes) if demand.flows else set()
+    return own | declared | SUMO_DEFAULT_VTYPES
+
+
 def _style_names(styles: Sequence[StyleConfig]) -> list[str]:
     return [style.name for style in styles]
 
@@ -1016,25 +1207,40 @@ def _build(raw: Mapping[str, Any], ctx: _Context) -> Scenario:
         return ScenarioError(ctx.file, key, problem)
 
     # Network and simulation.
-    network = NetworkConfig(**v["network"])
+    net_raw = v["network"]
+    listed: tuple[str, ...] = net_raw["count_edges"] or ()
+    first = (net_raw["throughput_edge"],) if net_raw["throughput_edge"] is not None else ()
+    network = NetworkConfig(
+        net_file=net_raw["net_file"],
+        throughput_edge=net_raw["throughput_edge"],
+        throughput_pos_m=net_raw["throughput_pos_m"],
+        count_edges=tuple(dict.fromkeys(first + listed)),
+        sumocfg=net_raw["sumocfg"],
+    )
     try:
         edges = _read_network_edges(network.net_file)
     except _Invalid as bad:
         raise fail("network.net_file", bad.problem) from None
     net_shown = _display_path(network.net_file)
-    if network.throughput_edge not in edges:
+    if network.throughput_edge is not None and network.throughput_edge not in edges:
         raise fail(
             "network.throughput_edge",
             f"edge {network.throughput_edge!r} is not in {net_shown}"
             f"{_suggest(network.throughput_edge, edges)}",
         )
-    edge_length = edges[network.throughput_edge]
-    if network.throughput_pos_m > edge_length:
-        raise fail(
-            "network.throughput_pos_m",
-            f"must be <= {_fmt(edge_length)} (the length of edge {network.throughput_edge!r}), "
-            f"got {_show(network.throughput_pos_m)}",
-        )
+    for index, edge in enumerate(listed):
+        if edge not in edges:
+            raise fail(
+                f"network.count_edges[{index}]", f"edge {edge!r} is not in {net_shown}{_close(edge, edges)}"
+            )
+    if network.count_edges:
+        shortest = min(network.count_edges, key=lambda edge: edges[edge])
+        if network.throughput_pos_m > edges[shortest]:
+            raise fail(
+                "network.throughput_pos_m",
+                f"must be <= {_fmt(edges[shortest])} (the length of edge {shortest!r}), "
+                f"got {_show(network.throughput_pos_m)}",
+            )
     simulation = SimulationConfig(**v["simulation"])
     if not simulation.warmup_s < simulation.duration_s:
         raise fail(
@@ -1085,15 +1291,38 @@ def _build(raw: Mapping[str, Any], ctx: _Context) -> Scenario:
                 raise fail(
                     f"{key}.route[{position}]", f"edge {edge!r} is not in {net_shown}{_suggest(edge, edges)}"
                 )
-    route_file = demand_raw["route_file"]
-    if route_file is not None and flows:
+    route_file: Path | None = demand_raw["route_file"]
+    listed_routes: tuple[Path, ...] | None = demand_raw["route_files"]
+    if route_file is not None and listed_routes:
+        raise fail(
+            "demand.route_files",
+            "set demand.route_file or demand.route_files, not both (route_files takes a list)",
+        )
+    route_files = (route_file,) if route_file is not None else (listed_routes or ())
+    additional_files: tuple[Path, ...] = demand_raw["additional_files"]
+    if network.sumocfg is not None and flows:
         raise fail(
             "demand.flows",
-            "must be empty when demand.route_file is given (the route file defines the whole demand)",
+            f"must be empty with a SUMO configuration ({_display_path(network.sumocfg)}): "
+            "its route and additional files are the demand",
         )
-    if route_file is None and not flows:
+    if route_files and flows:
+        which = "route_file" if route_file is not None else "route_files"
+        raise fail(
+            "demand.flows",
+            f"must be empty when demand.{which} is given (the route files define the whole demand)",
+        )
+    if not route_files and not flows and not additional_files:
+        if network.sumocfg is not None:
+            raise fail(
+                "demand",
+                f"no traffic: the SUMO configuration {_display_path(network.sumocfg)} has no "
+                "route-files or additional-files",
+            )
         raise fail("demand", "no traffic: add [[demand.flows]] tables or set demand.route_file")
-    demand = DemandConfig(route_file=route_file, flows=flows, vtypes=vtypes)
+    demand = DemandConfig(
+        route_files=route_files, flows=flows, vtypes=vtypes, additional_files=additional_files
+    )
 
     # Control.
     control_raw = v["control"]
@@ -1165,6 +1394,18 @@ def _build(raw: Mapping[str, Any], ctx: _Context) -> Scenario:
                 _join("control.vehicle_styles", vehicle),
                 f"{style!r} is not a style name{_suggest(style, names)}; styles are: {_names(names)}",
             )
+    if control.vtypes:
+        known = _demand_vtypes(demand)
+        if known is not None:
+            for index, vtype_id in enumerate(control.vtypes):
+                if vtype_id not in known:
+                    shown = sorted(known - SUMO_DEFAULT_VTYPES)
+                    listing = _names(shown[:12]) + (", ..." if len(shown) > 12 else "")
+                    raise fail(
+                        f"control.vtypes[{index}]",
+                        f"vType {vtype_id!r} is not defined by the demand{_close(vtype_id, known)}; "
+                        f"its vTypes are: {listing}",
+                    )
 
     output = OutputConfig(**v["output"])
 
@@ -1188,9 +1429,13 @@ def _build(raw: Mapping[str, Any], ctx: _Context) -> Scenario:
 
 
 def _attribute_to_override(
-    error: ScenarioError, file: Path | None, pairs: Sequence[tuple[str, object, str]]
+    error: ScenarioError,
+    file: Path | None,
+    pairs: Sequence[tuple[str, object, str]],
+    from_config: Mapping[str, str] | None = None,
 ) -> ScenarioError:
-    """The error with ``file`` and, when an override set the bad key, which ``--set`` it was."""
+    """The error with ``file`` and, when an override (or the SUMO configuration) set the bad key,
+    which ``--set`` it was (or which option of the configuration)."""
     problem = error.problem
     if error.key is not None:
         for key, _value, text in reversed(pairs):  # the last override of a key is the one in effect
@@ -1198,20 +1443,121 @@ def _attribute_to_override(
             if error.key == shown or error.key.startswith((shown + ".", shown + "[")):
                 problem = f"{problem} (in --set {text})"
                 break
+        else:
+            for key, origin in (from_config or {}).items():
+                if error.key == key or error.key.startswith((key + ".", key + "[")):
+                    problem = f"{problem} (from {origin})"
+                    break
+            else:
+                if error.key == "simulation.warmup_s" and "simulation.duration_s" in (from_config or {}):
+                    problem = (
+                        f"{problem} (simulation.duration_s is from {from_config['simulation.duration_s']})"
+                    )
     return ScenarioError(file, error.key, problem)
 
 
-def scenario_from_dict(
-    data: Mapping[str, Any],
-    source: str | os.PathLike[str] | None = None,
-    overrides: Sequence[str | tuple[str, object]] = (),
-) -> Scenario:
-    """Validate raw scenario ``data`` (as read from TOML) into a :class:`Scenario`.
+def _touched(pairs: Sequence[tuple[str, object, str]], dotted: str) -> bool:
+    """Whether an override sets ``dotted``, a table above it or an entry below it."""
+    return any(
+        key == dotted or dotted.startswith(key + ".") or key.startswith(dotted + ".") for key, _v, _t in pairs
+    )
 
-    ``source`` is the file the data came from: relative paths resolve against its folder (else
-    against the working directory), the name defaults to its stem, and messages start with it.
+
+def _resolve_raw_path(value: object, ctx: _Context) -> Path | None:
+    """A raw path value resolved like the schema would, or ``None`` when it is not a usable path."""
+    if not isinstance(value, str) or not value.strip():
+        return None
+    try:
+        given = Path(value).expanduser()
+        return (given if given.is_absolute() else ctx.base_dir / given).resolve()
+    except (OSError, ValueError, RuntimeError):
+        return None
+
+
+def _merge_sumocfg(
+    merged: dict[str, Any],
+    pairs: Sequence[tuple[str, object, str]],
+    cfg: SumoConfig,
+    shown: str,
+    config_wins: bool,
+    ctx: _Context,
+) -> dict[str, str]:
+    """Put the SUMO configuration's values into the raw scenario ``merged`` (in place).
+
+    A key that an override sets keeps the override's value. Otherwise the configuration's value
+    replaces the data's (``config_wins``: a scenario file) or fills it in only where the data has
+    none (``scenario_from_dict``: data as run). Returns dotted key -> where its value came from.
     """
-    file = None if source is None else Path(source)
+    origin: dict[str, str] = {}
+
+    def table(name: str) -> dict[str, Any] | None:
+        section = merged.setdefault(name, {})
+        return section if isinstance(section, dict) else None  # not a table: validation says so
+
+    def put(section_name: str, key: str, value: object, option: str) -> bool:
+        dotted = f"{section_name}.{key}"
+        section = table(section_name)
+        if section is None or _touched(pairs, dotted):
+            return False
+        if config_wins or section.get(key) is None:
+            section[key] = value
+            origin[dotted] = f"{shown}: {option} {cfg.options.get(option, value)!r}"
+            return True
+        return False
+
+    network = table("network")
+    if cfg.net_file is not None and network is not None:
+        before = _resolve_raw_path(network.get("net_file"), ctx)
+        if put("network", "net_file", str(cfg.net_file), "net-file") and before not in (None, cfg.net_file):
+            # The file's counting edges belong to the file's network, not to the configuration's.
+            for key in ("throughput_edge", "count_edges"):
+                if not _touched(pairs, f"network.{key}"):
+                    network.pop(key, None)
+
+    demand = table("demand")
+    if demand is not None:
+        routes_set = _touched(pairs, "demand.route_file") or _touched(pairs, "demand.route_files")
+        has_routes = demand.get("route_file") not in (None, "") or demand.get("route_files") is not None
+        if cfg.route_files and not routes_set and (config_wins or not has_routes):
+            demand.pop("route_file", None)
+            demand["route_files"] = [str(path) for path in cfg.route_files]
+            origin["demand.route_files"] = f"{shown}: route-files {cfg.options['route-files']!r}"
+        if cfg.additional_files:
+            put(
+                "demand", "additional_files", [str(path) for path in cfg.additional_files], "additional-files"
+            )
+        if config_wins and not _touched(pairs, "demand.flows"):
+            demand["flows"] = []  # the configuration's route files are the demand
+
+    if cfg.step_length_s is not None:
+        put("simulation", "step_length_s", cfg.step_length_s, "step-length")
+    if cfg.begin_s is not None:
+        put("simulation", "begin_s", cfg.begin_s, "begin")
+    if cfg.time_to_teleport_s is not None:
+        # SUMO: a non-positive time-to-teleport never teleports; the scenario writes that as -1.
+        teleport = cfg.time_to_teleport_s if cfg.time_to_teleport_s > 0 else -1.0
+        put("simulation", "time_to_teleport_s", teleport, "time-to-teleport")
+    if cfg.seed is not None:
+        put("simulation", "seed", cfg.seed, "seed")
+    if cfg.end_s is not None:
+        simulation = table("simulation")
+        begin = simulation.get("begin_s", 0.0) if simulation is not None else 0.0
+        if isinstance(begin, int | float) and not isinstance(begin, bool):
+            duration = cfg.end_s - begin
+            if put("simulation", "duration_s", duration, "end"):
+                origin["simulation.duration_s"] = (
+                    f"{shown}: end {cfg.options['end']!r} - begin {_fmt(begin)} = {_fmt(duration)}"
+                )
+    return origin
+
+
+def _scenario(
+    data: Mapping[str, Any],
+    file: Path | None,
+    overrides: Sequence[str | tuple[str, object]],
+    sumocfg: str | os.PathLike[str] | None,
+    config_wins: bool,
+) -> Scenario:
     resolved = None if file is None else file.expanduser().resolve()
     ctx = _Context(
         file=file, base_dir=resolved.parent if resolved is not None else Path.cwd(), source=resolved
@@ -1221,17 +1567,92 @@ def scenario_from_dict(
         merged = _apply_pairs(data, pairs)
     except ScenarioError as error:
         raise ScenarioError(file, error.key, error.problem) from None
+
+    # Which SUMO configuration: --sumocfg (relative to the working directory) beats network.sumocfg.
+    cfg_path: Path | None = None
+    shown = ""
+    if sumocfg is not None:
+        given = Path(sumocfg)
+        try:
+            cfg_path = given.expanduser().resolve()
+            is_file = cfg_path.is_file()
+        except (OSError, ValueError, RuntimeError) as error:
+            raise ScenarioError(None, "--sumocfg", f"not a usable path: {str(given)!r} ({error})") from None
+        if not is_file:
+            what = "is a folder, not a file" if cfg_path.is_dir() else "file not found"
+            raise ScenarioError(None, "--sumocfg", f"{what}: {given}")
+        shown = str(given)
+        network = merged.setdefault("network", {})
+        if isinstance(network, dict):
+            network["sumocfg"] = str(cfg_path)
+    else:
+        network = merged.get("network")
+        raw = network.get("sumocfg") if isinstance(network, dict) else None
+        if raw is not None:
+            try:
+                cfg_path = _check_node(_SCHEMA.keys["network"].keys["sumocfg"], raw, "network.sumocfg", ctx)  # type: ignore[union-attr]
+            except ScenarioError as error:
+                raise _attribute_to_override(error, file, pairs) from None
+            if cfg_path is not None:
+                shown = _display_path(cfg_path)
+    from_config: dict[str, str] = {}
+    if cfg_path is not None:
+        network = merged.get("network")
+        net_given = _touched(pairs, "network.net_file") or (
+            not config_wins and isinstance(network, dict) and network.get("net_file") is not None
+        )
+        cfg = read_sumocfg(cfg_path, shown=shown, require_net_file=not net_given)
+        from_config = _merge_sumocfg(merged, pairs, cfg, shown, config_wins, ctx)
     try:
         return _build(merged, ctx)
     except ScenarioError as error:
-        raise _attribute_to_override(error, file, pairs) from None
+        raise _attribute_to_override(error, file, pairs, from_config) from None
 
 
-def load_scenario(path: str | os.PathLike[str] | None = None, overrides: Sequence[str] = ()) -> Scenario:
+def scenario_from_dict(
+    data: Mapping[str, Any],
+    source: str | os.PathLike[str] | None = None,
+    overrides: Sequence[str | tuple[str, object]] = (),
+    sumocfg: str | os.PathLike[str] | None = None,
+) -> Scenario:
+    """Validate raw scenario ``data`` (as read from TOML) into a :class:`Scenario`.
+
+    ``source`` is the file the data came from: relative paths resolve against its folder (else
+    against the working directory), the name defaults to its stem, and messages start with it.
+
+    ``data`` counts as the scenario as it stands (e.g. the ``scenario`` of a run's summary.json,
+    see :func:`scenario_to_dict`): with a SUMO configuration (``network.sumocfg`` or ``sumocfg``,
+    relative to the working directory), the configuration only fills in what ``data`` and the
+    overrides leave unset. :func:`load_scenario` is where a configuration beats a scenario file.
+    """
+    file = None if source is None else Path(source)
+    return _scenario(data, file, overrides, sumocfg, config_wins=False)
+
+
+def load_scenario(
+    path: str | os.PathLike[str] | None = None,
+    overrides: Sequence[str | tuple[str, object]] = (),
+    sumocfg: str | os.PathLike[str] | None = None,
+) -> Scenario:
     """Read, override and validate a scenario file (``None``: the default, ``scenarios/onramp.toml``).
 
     ``overrides`` are ``"dotted.key=VALUE"`` strings (the command line's ``--set``), applied before
-    validation. Raises :class:`ScenarioError` for every problem with the file or the overrides.
+    validation. ``sumocfg`` is a SUMO configuration file relative to the working directory (the
+    command line's ``--sumocfg``); it has the meaning of the key ``network.sumocfg`` (whose path is
+    relative to the scenario file) and takes its place when both are given.
+
+    With a SUMO configuration, every value it sets beats the scenario file, and an override beats
+    the configuration (``--set`` > configuration > scenario file > defaults): ``net-file`` ->
+    ``network.net_file``; ``route-files`` -> ``demand.route_files`` (and ``demand.route_file`` is
+    dropped); ``additional-files`` -> ``demand.additional_files``; ``step-length`` ->
+    ``simulation.step_length_s``; ``begin`` -> ``simulation.begin_s``; ``end`` ->
+    ``simulation.duration_s = end - begin_s``; ``time-to-teleport`` ->
+    ``simulation.time_to_teleport_s`` (<= 0 becomes -1); ``seed`` -> ``simulation.seed``. The
+    file's ``[[demand.flows]]`` are not used, and when the configuration's network is another one
+    than the file's ``net_file``, neither are the file's ``throughput_edge`` and ``count_edges``.
+
+    Raises :class:`ScenarioError` for every problem with the file, the overrides or the
+    configuration (then it names the ``.sumocfg`` file and the SUMO option).
     """
     if path is None:
         try:
@@ -1252,7 +1673,7 @@ def load_scenario(path: str | os.PathLike[str] | None = None, overrides: Sequenc
         raise ScenarioError(file, None, f"not UTF-8 text: {error}") from None
     except OSError as error:
         raise ScenarioError(file, None, f"cannot read: {error.strerror or error}") from None
-    return scenario_from_dict(data, file, overrides)
+    return _scenario(data, file, overrides, sumocfg, config_wins=True)
 
 
 def _plain(value: object) -> Any:
@@ -1271,6 +1692,73 @@ def scenario_to_dict(scenario: Scenario) -> dict[str, Any]:
     """The scenario as a plain JSON-able dict (paths as absolute strings), for provenance.
 
     Its keys are the TOML schema's plus ``source``; without ``source`` it is valid input to
-    :func:`scenario_from_dict` and gives back an equal scenario (``route_file`` may be ``None``).
+    :func:`scenario_from_dict` and gives back an equal scenario. Absent values are ``None``
+    (``network.throughput_edge``, ``network.sumocfg``); the route files are always listed under
+    ``demand.route_files`` (``demand.route_file`` is not written). With a SUMO configuration the
+    dict holds the values that were merged from it, so it records the scenario as it ran.
     """
     return _plain(scenario)
+
+
+def _count(n: int, what: str) -> str:
+    return f"{n} {what}" + ("" if n == 1 else "s")
+
+
+def describe_scenario(scenario: Scenario) -> list[str]:
+    """What a validated scenario runs, one aspect a line (``sumo-pcbf check`` prints these).
+
+    With a SUMO configuration, the first line says which values were taken from it.
+    """
+    net, sim, demand, control = scenario.network, scenario.simulation, scenario.demand, scenario.control
+    lines: list[str] = []
+    if net.sumocfg is not None:
+        cfg = read_sumocfg(net.sumocfg, shown=_display_path(net.sumocfg), require_net_file=False)
+        taken: list[str] = []
+        if cfg.net_file is not None and cfg.net_file == net.net_file:
+            taken.append(f"net {_display_path(net.net_file)}")
+        if cfg.route_files and cfg.route_files == demand.route_files:
+            taken.append(_count(len(cfg.route_files), "route file"))
+        if cfg.additional_files and cfg.additional_files == demand.additional_files:
+            taken.append(_count(len(cfg.additional_files), "additional file"))
+        if cfg.step_length_s is not None and cfg.step_length_s == sim.step_length_s:
+            taken.append(f"step length {_fmt(sim.step_length_s)} s")
+        if cfg.begin_s is not None and cfg.begin_s == sim.begin_s:
+            taken.append(f"begin {_fmt(sim.begin_s)} s")
+        if cfg.end_s is not None and math.isclose(cfg.end_s, sim.begin_s + sim.duration_s):
+            taken.append(f"end {_fmt(cfg.end_s)} s")
+        if cfg.time_to_teleport_s is not None and (
+            cfg.time_to_teleport_s == sim.time_to_teleport_s
+            or (cfg.time_to_teleport_s <= 0 and sim.time_to_teleport_s == -1)
+        ):
+            taken.append(f"time-to-teleport {_fmt(cfg.time_to_teleport_s)} s")
+        if cfg.seed is not None and cfg.seed == sim.seed:
+            taken.append(f"seed {sim.seed}")
+        what = ", ".join(taken) + " taken from it" if taken else "every value it sets is overridden"
+        lines.append(f"sumocfg     {_display_path(net.sumocfg)}: {what}")
+    lines.append(f"network     {_display_path(net.net_file)}")
+    if net.count_edges:
+        lines.append(
+            f"counting    {', '.join(net.count_edges)} at {_fmt(net.throughput_pos_m)} m from the edge start"
+        )
+    else:
+        lines.append("counting    no counting edge: throughput is arrivals per hour after the warm-up")
+    if demand.flows:
+        flows = ", ".join(flow.id for flow in demand.flows)
+        traffic = f"{_count(len(demand.flows), 'flow')} ({flows}), vtypes {', '.join(demand.vtypes)}"
+    else:
+        traffic = _count(len(demand.route_files), "route file")
+    if demand.additional_files:
+        traffic += f", {_count(len(demand.additional_files), 'additional file')}"
+    lines.append(f"demand      {traffic}")
+    teleport = "never" if sim.time_to_teleport_s == -1 else f"after {_fmt(sim.time_to_teleport_s)} s"
+    lines.append(
+        f"simulation  {_fmt(sim.duration_s)} s from {_fmt(sim.begin_s)} s at {_fmt(sim.step_length_s)} s "
+        f"steps, warm-up {_fmt(sim.warmup_s)} s, seed {sim.seed}, teleport {teleport}"
+        + (f", SUMO arguments {' '.join(sim.sumo_args)}" if sim.sumo_args else "")
+    )
+    among = f"vTypes {', '.join(control.vtypes)}" if control.vtypes else "all vTypes"
+    lines.append(
+        f"control     {control.controller}, penetration {_fmt(control.penetration)} of {among}, "
+        f"{_count(len(control.styles), 'style')}"
+    )
+    return lines

@@ -121,3 +121,94 @@ def test_simulation_failure_exits_1_and_keeps_outputs(tmp_path, capsys):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "failed" and summary["error"]
     assert (out / "sumo" / "demand.rou.xml").exists() is False and (out / "sumo" / "command.txt").exists()
+
+
+# --- --sumocfg (checked by the loader: no SUMO run) ------------------------------------------------
+def user_sumocfg(folder: Path, step: str = "0.2") -> Path:
+    """folder/cfg/my.sumocfg: the shipped on-ramp net, two route files, step length ``step``."""
+    cfg = folder / "cfg"
+    cfg.mkdir(parents=True, exist_ok=True)
+    for name, vtype in (("cars.rou.xml", "passenger"), ("trucks.rou.xml", "truck")):
+        (cfg / name).write_text(
+            f'<routes><vType id="{vtype}"/><vehicle id="{vtype}0" type="{vtype}" depart="0">'
+            '<route edges="main_in merge main_out"/></vehicle></routes>\n'
+        )
+    path = cfg / "my.sumocfg"
+    path.write_text(
+        f'<configuration><input><net-file value="{NET}"/><route-files value="cars.rou.xml,trucks.rou.xml"/>'
+        f'</input><time><end value="600"/><step-length value="{step}"/></time></configuration>\n'
+    )
+    return path
+
+
+def test_check_with_sumocfg_says_what_it_took_from_it(tmp_path, capsys, monkeypatch):
+    user_sumocfg(tmp_path)
+    monkeypatch.chdir(tmp_path)  # --sumocfg is relative to the working directory
+    assert main(["check", "--sumocfg", "cfg/my.sumocfg"]) == 0
+    out = capsys.readouterr().out
+    assert "default scenario: ok" in out
+    taken = next(line for line in out.splitlines() if line.strip().startswith("sumocfg"))
+    assert "cfg/my.sumocfg" in taken and "onramp_2lane.net.xml" in taken
+    assert "2 route files" in taken and "step length 0.2 s" in taken
+    assert "600 s from 0 s at 0.2 s steps" in out
+    # --set beats the configuration, and the check shows it.
+    assert main(["check", str(REPO / "scenarios" / "merge_1lane.toml"), "--sumocfg", "cfg/my.sumocfg",
+                 "--set", "simulation.step_length_s=0.05"]) == 0  # fmt: skip
+    out = capsys.readouterr().out
+    assert "at 0.05 s steps" in out and "step length" not in out
+
+
+def test_check_prints_what_it_validated(capsys):
+    assert main(["check"]) == 0
+    out = capsys.readouterr().out
+    for fragment in (
+        "network ",
+        "counting    main_out at 100 m",
+        "demand      2 flows",
+        "0.1 s steps",
+        "control ",
+    ):
+        assert fragment in out, out
+
+
+BAD_CFGS = [
+    ("<configuration><input>", None, "not well-formed XML"),
+    ('<configuration><route-files value="cars.rou.xml"/></configuration>', "net-file", "option missing"),
+    (
+        f'<configuration><net-file value="{NET}"/><route-files value="none.rou.xml"/></configuration>',
+        "route-files",
+        "file not found",
+    ),
+]
+
+
+@pytest.mark.parametrize(("body", "option", "words"), BAD_CFGS)
+def test_bad_sumocfg_exits_2_with_one_line_naming_it_and_the_option(tmp_path, capsys, body, option, words):
+    cfg = tmp_path / "bad.sumocfg"
+    cfg.write_text(body)
+    (tmp_path / "cars.rou.xml").write_text("<routes/>")
+    assert main(["check", "--sumocfg", str(cfg)]) == 2
+    line = one_line_error(capsys)
+    assert line.startswith(f"sumo-pcbf: error: {cfg}: ") and words in line
+    assert option is None or f": {option}: " in line
+
+
+def test_missing_sumocfg_exits_2_before_anything_runs(tmp_path, capsys):
+    for command in ("check", "run"):
+        argv = [command, "--sumocfg", str(tmp_path / "none.sumocfg")]
+        assert main([*argv, "--out", str(tmp_path / "out")] if command == "run" else argv) == 2
+        assert (
+            one_line_error(capsys)
+            == f"sumo-pcbf: error: --sumocfg: file not found: {tmp_path / 'none.sumocfg'}"
+        )
+    assert not (tmp_path / "out").exists()
+
+
+def test_sumocfg_value_refused_by_the_scenario_names_the_config(tmp_path, capsys):
+    cfg = user_sumocfg(tmp_path, step="2")
+    assert main(["check", "--sumocfg", str(cfg)]) == 2
+    line = one_line_error(capsys)
+    assert (
+        "simulation.step_length_s: must be in (0, 1], got 2.0" in line
+        and f"(from {cfg}: step-length '2')" in line
+    )

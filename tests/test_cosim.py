@@ -4,53 +4,19 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from invariants import Checks, LoopInvariants
 
 from sumo_pcbf.runner import SUMMARY_KEYS, run
-from sumo_pcbf.safety_filter import FilterStatus
 
 pytestmark = pytest.mark.sumo
 
 SHORT = ["simulation.duration_s=90", "simulation.warmup_s=20"]
 
 
-class LoopInvariants:
-    """Checks, at every step, what must hold inside the loop."""
-
-    def __init__(self) -> None:
-        self.prev: dict[str, tuple[float, float]] = {}
-        self.steps = 0
-        self.cav_steps = 0
-        self.checked_accel = 0
-        self.min_h_controlled = np.inf
-
-    def __call__(self, rec) -> None:
-        self.steps += 1
-        ctrl = rec.controlled
-        a = rec.a_command[ctrl]
-        assert np.all(np.isfinite(a))
-        # Bounds (the command may only be raised above a_min to keep the speed >= 0).
-        assert np.all(a >= rec.a_min - 1e-12) and np.all(a <= rec.a_max + 1e-12)
-        assert np.all(np.isin(rec.status[ctrl], [s.value for s in FilterStatus]))
-        # h >= 0 for every conflict pair of two controlled vehicles.
-        both = rec.pair_both_controlled
-        if np.any(both):
-            self.min_h_controlled = min(self.min_h_controlled, float(rec.pair_h[both].min()))
-            assert np.all(rec.pair_h[both] >= 0), rec.pair_h[both].min()
-        # The acceleration SUMO realised over the last step equals what the controller commanded.
-        dt = 0.1
-        for vid, v, is_ctrl in zip(rec.ids, rec.speed, ctrl, strict=True):
-            if vid in self.prev and is_ctrl:
-                v0, a0 = self.prev[vid]
-                if np.isfinite(a0):
-                    assert (v - v0) / dt == pytest.approx(a0, abs=1e-6), vid
-                    self.checked_accel += 1
-        self.prev = {vid: (v, a) for vid, v, a in zip(rec.ids, rec.speed, rec.a_command, strict=True)}
-        self.cav_steps += int(ctrl.sum())
-
-
 def test_default_scenario_invariants_hold_inside_the_loop(tmp_path):
-    inv = LoopInvariants()
-    result = run(None, out_dir=tmp_path, overrides=SHORT, on_step=inv)
+    checks = Checks()
+    result = run(None, out_dir=tmp_path, overrides=SHORT, **checks.kwargs())
+    inv = checks.loop
     s = result.summary
     assert s["status"] == "ok"
     assert set(SUMMARY_KEYS) <= set(s)
@@ -58,6 +24,9 @@ def test_default_scenario_invariants_hold_inside_the_loop(tmp_path):
     assert s["safe_set_violations"] == 0
     assert s["cavs_inserted"] > 5 and s["vehicles_inserted"] > s["cavs_inserted"]
     assert inv.cav_steps > 1000 and inv.checked_accel > 1000
+    # The audit and a brute-force all-pairs check from SUMO's positions agree step by step.
+    assert checks.sumo.pair_checks > 1000 and checks.sumo.violations == 0
+    assert checks.audit_unsafe == checks.sumo.unsafe_steps
     assert s["throughput_veh_per_h"] > 0 and s["mean_travel_time_s"] > 0
     for name in ("summary.json", "trajectories.parquet", "estimates.parquet"):
         assert (tmp_path / name).exists()
@@ -95,20 +64,25 @@ def test_vehicles_removed_and_teleported_mid_run_do_not_break_the_loop(tmp_path)
             pos = sim.vehicle.getLanePosition(vid)
             sim.vehicle.moveTo(vid, lane, min(pos + 30.0, sim.lane.getLength(lane) - 1.0))
 
-    inv = LoopInvariants()
-    result = run(None, overrides=SHORT, on_sim_step=disrupt, on_step=lambda rec: None)
+    checks = Checks()
+
+    def both(sim, k):
+        checks.on_sim_step(sim, k)
+        disrupt(sim, k)
+
+    result = run(None, overrides=SHORT, on_sim_step=both, on_step=checks.on_step)
     assert events["removed"] and events["moved"]
     assert result.summary["status"] == "ok"
+    assert result.summary["collisions"] == 0 and checks.loop.checked_accel > 1000
     assert events["removed"] not in set(result.trajectories.loc[result.trajectories.time_s > 20, "id"])
-    del inv
 
 
 def test_single_lane_zipper_merge(tmp_path):
-    inv = LoopInvariants()
-    result = run("scenarios/merge_1lane.toml", overrides=SHORT, on_step=inv)
+    checks = Checks()
+    result = run("scenarios/merge_1lane.toml", overrides=SHORT, **checks.kwargs())
     s = result.summary
     assert s["collisions"] == 0 and s["safe_set_violations"] == 0
-    assert inv.cav_steps > 500
+    assert checks.loop.cav_steps > 500 and checks.sumo.violations == 0
 
 
 def test_controller_sumo_takes_over_nothing(tmp_path):

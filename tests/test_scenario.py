@@ -145,7 +145,19 @@ def _lookup(raw: Any, dotted: str) -> bool:
 
 def test_default_scenario_file_writes_out_every_key() -> None:
     # The default file is the template users copy: it must show the whole schema.
-    optional = {"demand.route_file", "demand.vtypes.<vtype>.extra.<attribute>", "adaptive.response.<style>"}
+    optional = {
+        "demand.route_file",
+        "demand.vtypes.<vtype>.extra.<attribute>",
+        "adaptive.response.<style>",
+        # Keys for users' own SUMO networks; scenarios/README.md documents them.
+        "network.sumocfg",
+        "network.count_edges",
+        "simulation.begin_s",
+        "simulation.sumo_args",
+        "demand.route_files",
+        "demand.additional_files",
+        "control.vtypes",
+    }
     missing = [key for key in _schema_keys() if key not in optional and not _lookup(DEFAULT_RAW, key)]
     assert missing == []
 
@@ -203,7 +215,12 @@ vehs_per_hour = 900
     assert scenario.name == "tiny" and scenario.description == ""
     assert (scenario.simulation.duration_s, scenario.simulation.warmup_s) == (600.0, 120.0)
     assert scenario.simulation.time_to_teleport_s == 300.0
-    assert scenario.network.throughput_edge == "main_out"
+    # No counting edge unless one is named (every shipped scenario names "main_out").
+    assert scenario.network.throughput_edge is None and scenario.network.count_edges == ()
+    assert scenario.network.sumocfg is None
+    assert (scenario.simulation.begin_s, scenario.simulation.sumo_args) == (0.0, ())
+    assert scenario.demand.route_files == () and scenario.demand.additional_files == ()
+    assert scenario.control.vtypes == ()
     flow = scenario.demand.flows[0]
     assert (flow.vtype, flow.depart_lane, flow.depart_speed, flow.arrivals) == (
         "car",
@@ -695,7 +712,8 @@ def test_scenario_to_dict_is_json_and_round_trips() -> None:
     assert plain["source"] == str(INSTALLED_DEFAULT)
     assert plain["network"]["net_file"] == str(INSTALLED_ONRAMP_NET)
     assert plain["control"]["styles"][1]["alpha"] == [0.6, 1e-8]
-    assert plain["demand"]["route_file"] is None
+    assert plain["demand"]["route_files"] == [] and "route_file" not in plain["demand"]
+    assert plain["network"]["count_edges"] == ["main_out"] and plain["network"]["sumocfg"] is None
     del plain["source"]
     again = scenario_from_dict(plain)
     assert again == Scenario(**{**scenario.__dict__, "source": None})
@@ -765,3 +783,620 @@ def test_probabilities_that_sum_to_one_are_accepted(weights: list[int]) -> None:
     ]
     scenario = scenario_from_dict(DEFAULT_RAW, DEFAULT_PATH, [("control.styles", styles)])
     assert len(scenario.control.styles) == len(weights)
+
+
+# --- Users' own SUMO networks: .sumocfg, route and additional files, counting edges, vTypes --------
+from sumo_pcbf.scenario import describe_scenario  # noqa: E402
+from sumo_pcbf.sumo.sumocfg import SumoConfig, parse_time, read_sumocfg  # noqa: E402
+
+ONRAMP_NET = NETWORKS_DIR / "onramp_2lane.net.xml"
+MERGE_NET = NETWORKS_DIR / "merge_1lane.net.xml"
+
+
+def _routes(vtype: str, vehicles: int = 1, prefix: str = "v") -> str:
+    route = '<route edges="main_in merge main_out"/>'
+    rows = "".join(
+        f'  <vehicle id="{prefix}{i}" type="{vtype}" depart="{i}">{route}</vehicle>\n'
+        for i in range(vehicles)
+    )
+    return f'<routes>\n  <vType id="{vtype}" accel="2.6" decel="4.5"/>\n{rows}</routes>\n'
+
+
+def _sumocfg(folder: Path, body: str, name: str = "my.sumocfg", root: str = "configuration") -> Path:
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / name
+    path.write_text(f'<?xml version="1.0"?>\n<{root}>\n{body}\n</{root}>\n', encoding="utf-8")
+    return path
+
+
+def _user_setup(tmp_path: Path) -> Path:
+    """cfg/my.sumocfg with the shipped on-ramp net, two route files and an additional file."""
+    cfg_dir = tmp_path / "cfg"
+    (cfg_dir / "routes").mkdir(parents=True)
+    (cfg_dir / "routes" / "cars.rou.xml").write_text(_routes("passenger", 2, "c"), encoding="utf-8")
+    (cfg_dir / "routes" / "trucks.rou.xml").write_text(_routes("truck", 1, "t"), encoding="utf-8")
+    (cfg_dir / "tls.add.xml").write_text("<additional/>\n", encoding="utf-8")
+    return _sumocfg(
+        cfg_dir,
+        f"""  <input>
+    <net-file value={json.dumps(str(ONRAMP_NET))}/>
+    <route-files value="routes/cars.rou.xml, routes/trucks.rou.xml"/>
+    <additional-files value="tls.add.xml"/>
+  </input>
+  <time>
+    <begin value="10"/>
+    <end value="0:10:00"/>
+    <step-length value="0.2"/>
+  </time>
+  <processing>
+    <time-to-teleport value="-1"/>
+    <lateral-resolution value="0.8"/>
+  </processing>
+  <random_number><seed value="7"/></random_number>""",
+    )
+
+
+def test_read_sumocfg_reads_net_every_route_file_and_the_times(tmp_path: Path) -> None:
+    cfg_path = _user_setup(tmp_path)
+    cfg = read_sumocfg(cfg_path)
+    assert isinstance(cfg, SumoConfig) and cfg.path == cfg_path.resolve()
+    assert cfg.net_file == ONRAMP_NET.resolve()
+    routes = tmp_path / "cfg" / "routes"
+    assert cfg.route_files == ((routes / "cars.rou.xml").resolve(), (routes / "trucks.rou.xml").resolve())
+    assert cfg.additional_files == ((tmp_path / "cfg" / "tls.add.xml").resolve(),)
+    assert (cfg.step_length_s, cfg.begin_s, cfg.end_s) == (0.2, 10.0, 600.0)
+    assert (cfg.time_to_teleport_s, cfg.seed) == (-1.0, 7)
+    assert cfg.options["lateral-resolution"] == "0.8"
+    assert list(cfg.options) == [
+        "net-file",
+        "route-files",
+        "additional-files",
+        "begin",
+        "end",
+        "step-length",
+        "time-to-teleport",
+        "lateral-resolution",
+        "seed",
+    ]
+
+
+def test_read_sumocfg_accepts_synonyms_v_and_sumo_configuration_root(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    shutil.copy(ONRAMP_NET, tmp_path / "net.xml")
+    (tmp_path / "a b.rou.xml").write_text("<routes/>", encoding="utf-8")
+    monkeypatch.setenv("MY_END", "90")
+    body = '<n v="net.xml"/><r value="a%20b.rou.xml"/><e value="${MY_END}"/><b value=""/>'
+    cfg = read_sumocfg(_sumocfg(tmp_path, body, root="sumoConfiguration"))
+    assert cfg.net_file == (tmp_path / "net.xml").resolve()
+    assert cfg.route_files == ((tmp_path / "a b.rou.xml").resolve(),)
+    assert (cfg.end_s, cfg.begin_s, cfg.step_length_s, cfg.seed) == (90.0, None, None, None)
+    assert cfg.options == {"net-file": "net.xml", "route-files": "a%20b.rou.xml", "end": "90"}
+    # end < 0 is SUMO's "no end".
+    assert read_sumocfg(_sumocfg(tmp_path, '<n v="net.xml"/><end value="-1"/>')).end_s is None
+
+
+@pytest.mark.parametrize(
+    ("text", "seconds"),
+    [("12.5", 12.5), ("1e3", 1000.0), ("1:00:00", 3600.0), ("1:0:0:10", 86410.0), ("00:00:07", 7.0)],
+)
+def test_parse_time_like_sumo(text: str, seconds: float) -> None:
+    assert parse_time(text) == seconds
+
+
+@pytest.mark.parametrize("text", ["1:00", " 12 ", "", "fast", "1:2:3:4:5", "inf", "nan"])
+def test_parse_time_refuses_what_sumo_refuses(text: str) -> None:
+    with pytest.raises(ValueError):
+        parse_time(text)
+
+
+def test_sumocfg_paths_are_relative_to_the_sumocfg_folder(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    shutil.copy(ONRAMP_NET, tmp_path / "onramp.net.xml")
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "sub" / "r.rou.xml").write_text(_routes("passenger"), encoding="utf-8")
+    cfg_path = _sumocfg(tmp_path / "sub", '<n value="../onramp.net.xml"/><r value="r.rou.xml"/>')
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    cfg = read_sumocfg(Path("..") / "sub" / "my.sumocfg")
+    assert cfg.net_file == (tmp_path / "onramp.net.xml").resolve()
+    assert cfg.route_files == ((tmp_path / "sub" / "r.rou.xml").resolve(),)
+    # --sumocfg is relative to the working directory; the paths inside stay relative to the .sumocfg.
+    scenario = load_scenario(
+        DEFAULT_PATH, ["simulation.warmup_s=0"], sumocfg=Path("..") / "sub" / "my.sumocfg"
+    )
+    assert scenario.network.sumocfg == cfg_path.resolve()
+    assert scenario.network.net_file == (tmp_path / "onramp.net.xml").resolve()
+    assert scenario.demand.route_files == cfg.route_files
+
+
+def test_load_scenario_with_sumocfg_takes_the_configuration(tmp_path: Path) -> None:
+    cfg_path = _user_setup(tmp_path)
+    scenario = load_scenario(DEFAULT_PATH, sumocfg=cfg_path)
+    cfg = read_sumocfg(cfg_path)
+    assert scenario.network.sumocfg == cfg_path.resolve()
+    assert scenario.network.net_file == cfg.net_file
+    assert scenario.demand.route_files == cfg.route_files and len(scenario.demand.route_files) == 2
+    assert scenario.demand.route_file == cfg.route_files[0]  # the compatibility attribute
+    assert scenario.demand.additional_files == cfg.additional_files
+    assert scenario.demand.flows == ()  # the scenario's flows are not used
+    sim = scenario.simulation
+    assert (sim.step_length_s, sim.begin_s, sim.duration_s) == (0.2, 10.0, 590.0)
+    assert (sim.time_to_teleport_s, sim.seed) == (-1.0, 7)
+    assert sim.warmup_s == 60.0  # not in the configuration: the scenario file's
+    # The control settings are the scenario's.
+    assert scenario.control == load_scenario(DEFAULT_PATH).control
+    # Same network as the scenario file: its counting edge stays.
+    assert scenario.network.count_edges == ("main_out",)
+
+
+def test_sumocfg_precedence_set_beats_config_beats_file_beats_defaults(tmp_path: Path) -> None:
+    cfg_path = _user_setup(tmp_path)
+    # The configuration beats the scenario file (step 0.1, seed 42 there).
+    assert load_scenario(DEFAULT_PATH, sumocfg=cfg_path).simulation.step_length_s == 0.2
+    # An explicit --set beats the configuration.
+    scenario = load_scenario(
+        DEFAULT_PATH,
+        ["simulation.step_length_s=0.05", "simulation.seed=3", "simulation.begin_s=100"],
+        sumocfg=cfg_path,
+    )
+    sim = scenario.simulation
+    assert (sim.step_length_s, sim.seed, sim.begin_s) == (0.05, 3, 100.0)
+    assert sim.duration_s == 500.0  # the configuration's end stays the end: 600 - 100
+    assert (
+        load_scenario(
+            DEFAULT_PATH, ["simulation.duration_s=30", "simulation.warmup_s=5"], sumocfg=cfg_path
+        ).simulation.duration_s
+        == 30
+    )
+    # What the configuration does not set comes from the file, and what the file lacks from the defaults.
+    bare = _sumocfg(
+        tmp_path / "bare", f"<n value={json.dumps(str(ONRAMP_NET))}/><r value='../cfg/routes/cars.rou.xml'/>"
+    )
+    assert load_scenario(DEFAULT_PATH, sumocfg=bare).simulation.step_length_s == 0.1  # onramp.toml's
+    minimal = _write(tmp_path, '[control]\ncontroller = "sumo"\n[simulation]\nseed = 5\n', "minimal.toml")
+    scenario = load_scenario(minimal, sumocfg=bare)
+    sim = scenario.simulation
+    assert (sim.seed, sim.step_length_s, sim.duration_s, sim.begin_s) == (5, 0.1, 600.0, 0.0)
+    assert scenario.network.net_file == ONRAMP_NET.resolve()  # net_file only from the configuration
+
+
+def test_network_sumocfg_key_is_relative_to_the_scenario_file(tmp_path: Path) -> None:
+    cfg_path = _user_setup(tmp_path)
+    text = _adapted_text("[network]\n", '[network]\nsumocfg = "cfg/my.sumocfg"\n')
+    scenario = load_scenario(_write(tmp_path, text, "s.toml"))
+    assert scenario.network.sumocfg == cfg_path.resolve()
+    assert scenario.simulation.step_length_s == 0.2 and len(scenario.demand.route_files) == 2
+    # --set network.sumocfg works the same, and --sumocfg takes the key's place.
+    other = _sumocfg(
+        tmp_path / "other", f"<n value={json.dumps(str(ONRAMP_NET))}/><r value='../cfg/routes/cars.rou.xml'/>"
+    )
+    scenario = load_scenario(_write(tmp_path, _adapted_text()), ["network.sumocfg=cfg/my.sumocfg"])
+    assert scenario.network.sumocfg == cfg_path.resolve()
+    assert load_scenario(tmp_path / "s.toml", sumocfg=other).network.sumocfg == other.resolve()
+
+
+def test_explicit_net_file_beats_the_configuration(tmp_path: Path) -> None:
+    cfg_path = _user_setup(tmp_path)
+    scenario = load_scenario(
+        DEFAULT_PATH, [f"network.net_file={json.dumps(str(MERGE_NET))}"], sumocfg=cfg_path
+    )
+    assert scenario.network.net_file == MERGE_NET.resolve()
+    # A configuration without net-file is fine when --set names the network.
+    no_net = _sumocfg(tmp_path / "nonet", "<r value='../cfg/routes/cars.rou.xml'/>")
+    scenario = load_scenario(DEFAULT_PATH, [f"network.net_file={json.dumps(str(MERGE_NET))}"], sumocfg=no_net)
+    assert scenario.network.net_file == MERGE_NET.resolve() and len(scenario.demand.route_files) == 1
+
+
+def test_another_network_in_the_configuration_drops_the_files_counting_edges(tmp_path: Path) -> None:
+    (tmp_path / "r.rou.xml").write_text(_routes("passenger"), encoding="utf-8")
+    cfg_path = _sumocfg(tmp_path, f"<n value={json.dumps(str(MERGE_NET))}/><r value='r.rou.xml'/>")
+    scenario = load_scenario(DEFAULT_PATH, sumocfg=cfg_path)
+    assert scenario.network.net_file == MERGE_NET.resolve()
+    assert scenario.network.throughput_edge is None and scenario.network.count_edges == ()
+    # Named on the command line, they count.
+    scenario = load_scenario(DEFAULT_PATH, ['network.count_edges=["main_out", "ramp"]'], sumocfg=cfg_path)
+    assert scenario.network.count_edges == ("main_out", "ramp")
+
+
+def test_sumocfg_round_trips_through_scenario_to_dict(tmp_path: Path) -> None:
+    cfg_path = _user_setup(tmp_path)
+    scenario = load_scenario(
+        DEFAULT_PATH,
+        ["simulation.step_length_s=0.05", 'simulation.sumo_args=["--fcd-output", "fcd.xml"]'],
+        sumocfg=cfg_path,
+    )
+    plain = scenario_to_dict(scenario)
+    assert json.loads(json.dumps(plain)) == plain
+    assert plain["network"]["sumocfg"] == str(cfg_path.resolve())
+    assert plain["simulation"]["step_length_s"] == 0.05  # the --set, as run
+    assert len(plain["demand"]["route_files"]) == 2
+    del plain["source"]
+    assert scenario_from_dict(plain) == Scenario(**{**scenario.__dict__, "source": None})
+
+
+BAD_SUMOCFGS = [
+    # (body, option, fragment); "NET" is replaced by the shipped network's path
+    ('<input><net-file value="NET"/>', None, "not well-formed XML"),
+    ('<r value="r.rou.xml"/>', "net-file", "required option missing"),
+    ('<n value="NET"/><r value="r.rou.xml,missing.rou.xml"/>', "route-files", "file not found: "),
+    ('<n value="NET"/><r value="r.rou.xml r.rou.xml"/>', "route-files", "commas, not spaces"),
+    ('<n value="NET"/><r value="r.rou.xml,"/>', "route-files", "empty file name"),
+    ('<n value="none.net.xml"/>', "net-file", "file not found: "),
+    ('<n value="NET"/><a value="none.add.xml"/>', "additional-files", "file not found: "),
+    ('<n value="NET"/><step-length value="fast"/>', "step-length", "expected a time in seconds"),
+    ('<n value="NET"/><end value="1:00"/>', "end", "expected a time"),
+    ('<n value="NET"/><end value="${SUMO_PCBF_TEST_UNSET}"/>', "end", "SUMO_PCBF_TEST_UNSET is not set"),
+    ('<n value="NET"/><seed value="1.5"/>', "seed", "expected an integer"),
+    ('<n value="NET"/><e value="5"/><end value="6"/>', "end", "set twice"),
+]
+
+
+@pytest.mark.parametrize(("body", "option", "fragment"), BAD_SUMOCFGS, ids=[c[2] for c in BAD_SUMOCFGS])
+def test_bad_sumocfg_is_one_line_naming_the_file_and_option(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, body: str, option: str | None, fragment: str
+) -> None:
+    monkeypatch.delenv("SUMO_PCBF_TEST_UNSET", raising=False)
+    (tmp_path / "r.rou.xml").write_text("<routes/>", encoding="utf-8")
+    cfg_path = _sumocfg(tmp_path, body.replace("NET", str(ONRAMP_NET)))
+    with pytest.raises(ScenarioError) as info:
+        read_sumocfg(cfg_path)
+    _assert_message(info.value, cfg_path, option, fragment)
+    # The loader reports the same, naming the .sumocfg (as typed with --sumocfg), not the scenario.
+    _assert_message(_sumocfg_error(DEFAULT_PATH, cfg_path), cfg_path, option, fragment)
+
+
+def _sumocfg_error(path: Path, sumocfg: Path, overrides: tuple[str, ...] = ()) -> ScenarioError:
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(path, overrides, sumocfg=sumocfg)
+    return info.value
+
+
+def test_sumocfg_that_is_missing_or_not_a_configuration(tmp_path: Path) -> None:
+    error = _sumocfg_error(DEFAULT_PATH, tmp_path / "none.sumocfg")
+    assert str(error) == f"--sumocfg: file not found: {tmp_path / 'none.sumocfg'}"
+    assert str(_sumocfg_error(DEFAULT_PATH, tmp_path)).startswith("--sumocfg: is a folder")
+    with pytest.raises(ScenarioError) as info:
+        read_sumocfg(tmp_path / "none.sumocfg")
+    _assert_message(info.value, tmp_path / "none.sumocfg", None, "SUMO configuration file not found")
+    error = _sumocfg_error(DEFAULT_PATH, ONRAMP_NET)
+    _assert_message(error, ONRAMP_NET, None, "root element <net> (a SUMO network), expected <configuration>")
+    # network.sumocfg in a scenario: a missing file is the scenario's key.
+    path = _write(tmp_path, _adapted_text("[network]\n", '[network]\nsumocfg = "none.sumocfg"\n'))
+    _assert_message(_error(path), path, "network.sumocfg", "file not found: ")
+
+
+def test_values_from_the_sumocfg_that_the_scenario_refuses_say_so(tmp_path: Path) -> None:
+    (tmp_path / "r.rou.xml").write_text(_routes("passenger"), encoding="utf-8")
+    cfg_path = _sumocfg(
+        tmp_path, f'<n value="{ONRAMP_NET}"/><r value="r.rou.xml"/><step-length value="2"/><end value="30"/>'
+    )
+    message = _assert_message(
+        _sumocfg_error(DEFAULT_PATH, cfg_path),
+        DEFAULT_PATH,
+        "simulation.step_length_s",
+        "must be in (0, 1], got 2.0",
+    )
+    assert message.endswith(f"(from {cfg_path}: step-length '2')")
+    error = _sumocfg_error(DEFAULT_PATH, cfg_path, ("simulation.step_length_s=0.1",))
+    message = _assert_message(
+        error, DEFAULT_PATH, "simulation.warmup_s", "must be < simulation.duration_s = 30"
+    )
+    assert "(simulation.duration_s is from " in message and "end '30' - begin 0 = 30" in message
+    scenario = load_scenario(
+        DEFAULT_PATH, ["simulation.step_length_s=0.1", "simulation.warmup_s=5"], sumocfg=cfg_path
+    )
+    assert scenario.simulation.duration_s == 30.0
+    # --set flows with a configuration: refused.
+    error = _sumocfg_error(
+        DEFAULT_PATH,
+        cfg_path,
+        ("simulation.step_length_s=0.1", "simulation.warmup_s=5", "demand.flows.0.id=x"),
+    )
+    _assert_message(error, DEFAULT_PATH, "demand.flows", "must be empty with a SUMO configuration")
+
+
+def test_sumocfg_teleport_off_becomes_minus_one(tmp_path: Path) -> None:
+    (tmp_path / "r.rou.xml").write_text(_routes("passenger"), encoding="utf-8")
+    cfg_path = _sumocfg(
+        tmp_path, f'<n value="{ONRAMP_NET}"/><r value="r.rou.xml"/><time-to-teleport value="0"/>'
+    )
+    assert load_scenario(DEFAULT_PATH, sumocfg=cfg_path).simulation.time_to_teleport_s == -1.0
+
+
+def test_describe_scenario_says_what_came_from_the_sumocfg(tmp_path: Path) -> None:
+    cfg_path = _user_setup(tmp_path)
+    lines = describe_scenario(load_scenario(DEFAULT_PATH, ["simulation.seed=1"], sumocfg=cfg_path))
+    assert lines[0].startswith("sumocfg ")
+    for fragment in ("net ", "2 route files", "1 additional file", "step length 0.2 s", "end 600 s"):
+        assert fragment in lines[0], lines[0]
+    assert "seed" not in lines[0]  # the --set beat it
+    assert any(line.startswith("simulation  590 s from 10 s at 0.2 s steps") for line in lines)
+    default = describe_scenario(load_scenario())
+    assert not default[0].startswith("sumocfg") and "main_out at 100 m" in default[1]
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    step=st.sampled_from([0.05, 0.1, 0.125, 0.2, 0.25, 0.5]),
+    begin=st.integers(min_value=0, max_value=3600),
+    length=st.integers(min_value=121, max_value=7200),
+    teleport=st.one_of(st.none(), st.sampled_from([-1, 0, 1, 300.5])),
+    seed=st.one_of(st.none(), st.integers(min_value=0, max_value=2**31 - 1)),
+    n_routes=st.integers(min_value=1, max_value=4),
+    short_names=st.booleans(),
+    v_attribute=st.booleans(),
+    sectioned=st.booleans(),
+    root=st.sampled_from(["configuration", "sumoConfiguration"]),
+    extra=st.dictionaries(
+        st.sampled_from(
+            ["lateral-resolution", "collision.action", "max-depart-delay", "device.rerouting.probability"]
+        ),
+        st.sampled_from(["0.8", "warn", "-1", "0.25"]),
+        max_size=3,
+    ),
+)
+def test_generated_sumocfgs_read_back_and_load(
+    tmp_path_factory: pytest.TempPathFactory,
+    step: float,
+    begin: int,
+    length: int,
+    teleport: float | None,
+    seed: int | None,
+    n_routes: int,
+    short_names: bool,
+    v_attribute: bool,
+    sectioned: bool,
+    root: str,
+    extra: dict[str, str],
+) -> None:
+    folder = tmp_path_factory.mktemp("gen")
+    names = [f"r{i}.rou.xml" for i in range(n_routes)]
+    for index, name in enumerate(names):
+        (folder / name).write_text(_routes("passenger", 1, f"v{index}_"), encoding="utf-8")
+    attr = "v" if v_attribute else "value"
+
+    def option(name: str, short: str, value: object) -> str:
+        return f'<{short if short_names else name} {attr}="{value}"/>'
+
+    inputs = [option("net-file", "n", ONRAMP_NET), option("route-files", "r", ",".join(names))]
+    times = [
+        option("begin", "b", begin),
+        option("end", "e", begin + length),
+        option("step-length", "step-length", step),
+    ]
+    processing = [] if teleport is None else [option("time-to-teleport", "time-to-teleport", teleport)]
+    processing += [option(name, name, value) for name, value in extra.items()]
+    randoms = [] if seed is None else [option("seed", "seed", seed)]
+    if sectioned:
+        body = "".join(
+            f"<{section}>{''.join(items)}</{section}>"
+            for section, items in (
+                ("input", inputs),
+                ("time", times),
+                ("processing", processing),
+                ("random_number", randoms),
+            )
+        )
+    else:
+        body = "".join(inputs + times + processing + randoms)
+    cfg_path = _sumocfg(folder, body, root=root)
+    cfg = read_sumocfg(cfg_path)
+    assert cfg.net_file == ONRAMP_NET.resolve()
+    assert cfg.route_files == tuple((folder / name).resolve() for name in names)
+    assert (cfg.step_length_s, cfg.begin_s, cfg.end_s) == (step, begin, begin + length)
+    assert (cfg.time_to_teleport_s, cfg.seed) == (teleport, seed)
+    assert {key: cfg.options[key] for key in extra} == extra
+    scenario = load_scenario(DEFAULT_PATH, sumocfg=cfg_path)
+    sim = scenario.simulation
+    assert (sim.step_length_s, sim.begin_s, sim.duration_s) == (step, begin, length)
+    expected_teleport = 300.0 if teleport is None else (float(teleport) if teleport > 0 else -1.0)
+    assert sim.time_to_teleport_s == expected_teleport
+    assert sim.seed == (42 if seed is None else seed)
+    assert len(scenario.demand.route_files) == n_routes
+    plain = scenario_to_dict(scenario)
+    del plain["source"]
+    assert scenario_from_dict(plain) == Scenario(**{**scenario.__dict__, "source": None})
+
+
+# --- demand.route_files, demand.additional_files ------------------------------------------------
+def _no_flows(tmp_path: Path, lines: str) -> Path:
+    text = _adapted_text("[demand]\n", f"[demand]\n{lines}\n")
+    return _write(tmp_path, text, "routes.toml")
+
+
+def test_route_files_as_a_list_or_a_comma_string(tmp_path: Path) -> None:
+    for name in ("a.rou.xml", "b.rou.xml", "c.add.xml"):
+        (tmp_path / name).write_text(_routes("passenger", 1, name[0]) if "rou" in name else "<additional/>")
+    expected = ((tmp_path / "a.rou.xml").resolve(), (tmp_path / "b.rou.xml").resolve())
+    for lines in (
+        'route_files = ["a.rou.xml", "b.rou.xml"]\nadditional_files = ["c.add.xml"]',
+        'route_files = "a.rou.xml, b.rou.xml"\nadditional_files = "c.add.xml"',
+    ):
+        scenario = load_scenario(_no_flows(tmp_path, lines), ["demand.flows=[]"])
+        assert scenario.demand.route_files == expected
+        assert scenario.demand.route_file == expected[0]
+        assert scenario.demand.additional_files == ((tmp_path / "c.add.xml").resolve(),)
+    # The old single route_file still works and is the one-entry list.
+    scenario = load_scenario(_no_flows(tmp_path, 'route_file = "a.rou.xml"'), ["demand.flows=[]"])
+    assert scenario.demand.route_files == expected[:1]
+    # Additional files alone count as traffic (they can hold vehicles); flows may come with them.
+    scenario = load_scenario(_no_flows(tmp_path, 'additional_files = ["c.add.xml"]'), ["demand.flows=[]"])
+    assert scenario.demand.route_files == () and scenario.demand.flows == ()
+    assert len(load_scenario(_no_flows(tmp_path, 'additional_files = ["c.add.xml"]')).demand.flows) == 2
+
+
+ROUTE_FILE_ERRORS = [
+    ('route_files = ["a.rou.xml", "none.rou.xml"]', "demand.route_files[1]", "file not found: "),
+    ('route_files = "a.rou.xml,none.rou.xml"', "demand.route_files", "file not found: "),
+    ('route_files = "a.rou.xml,,b.rou.xml"', "demand.route_files", "empty file name"),
+    ('route_files = ["a.rou.xml", 3]', "demand.route_files[1]", "expected a file name"),
+    ("route_files = 3", "demand.route_files", "expected a list of files or a comma-separated string"),
+    ('route_files = ["a.rou.xml", "./a.rou.xml"]', "demand.route_files[1]", "is listed twice"),
+    (
+        'route_file = "a.rou.xml"\nroute_files = ["b.rou.xml"]',
+        "demand.route_files",
+        "set demand.route_file or demand.route_files, not both",
+    ),
+    ('additional_files = ["none.add.xml"]', "demand.additional_files[0]", "file not found: "),
+]
+
+
+@pytest.mark.parametrize(
+    ("lines", "key", "fragment"), ROUTE_FILE_ERRORS, ids=[c[0] for c in ROUTE_FILE_ERRORS]
+)
+def test_bad_route_files_are_refused(tmp_path: Path, lines: str, key: str, fragment: str) -> None:
+    for name in ("a.rou.xml", "b.rou.xml"):
+        (tmp_path / name).write_text(_routes("passenger", 1, name[0]), encoding="utf-8")
+    path = _no_flows(tmp_path, lines)
+    _assert_message(_error(path, ("demand.flows=[]",)), path, key, fragment)
+
+
+def test_route_files_with_flows_are_refused(tmp_path: Path) -> None:
+    (tmp_path / "a.rou.xml").write_text(_routes("passenger"), encoding="utf-8")
+    path = _no_flows(tmp_path, 'route_files = ["a.rou.xml"]')
+    _assert_message(_error(path), path, "demand.flows", "must be empty when demand.route_files is given")
+
+
+# --- simulation.sumo_args -----------------------------------------------------------------------
+def test_sumo_args_pass_through(tmp_path: Path) -> None:
+    path = _write(tmp_path, _adapted_text())
+    args = ["--fcd-output", "fcd.xml", "--max-depart-delay", "-1", "--lateral-resolution=0.8"]
+    scenario = load_scenario(path, [("simulation.sumo_args", args)])
+    assert scenario.simulation.sumo_args == tuple(args)
+    assert scenario_to_dict(scenario)["simulation"]["sumo_args"] == args
+
+
+SUMO_ARGS_ERRORS = [
+    ('"--fcd-output fcd.xml"', "simulation.sumo_args", "expected a list of strings"),
+    ('["--fcd-output", 3]', "simulation.sumo_args[1]", "expected a string, got 3"),
+    ('["--fcd-output", ""]', "simulation.sumo_args[1]", "must not be empty"),
+    ('["--step-length", "0.2"]', "simulation.sumo_args[0]", "is set by simulation.step_length_s"),
+    ('["--end=100"]', "simulation.sumo_args[0]", "is set by simulation.duration_s"),
+    ('["-n", "x.net.xml"]', "simulation.sumo_args[0]", "is set by network.net_file"),
+    ('["-c", "x.sumocfg"]', "simulation.sumo_args[0]", "is set by network.sumocfg"),
+    ('["--additional-files", "x.add.xml"]', "simulation.sumo_args[0]", "is set by demand.additional_files"),
+    ('["--seed", "1"]', "simulation.sumo_args[0]", "is set by simulation.seed"),
+]
+
+
+@pytest.mark.parametrize(("value", "key", "fragment"), SUMO_ARGS_ERRORS, ids=[c[0] for c in SUMO_ARGS_ERRORS])
+def test_bad_sumo_args_are_refused(tmp_path: Path, value: str, key: str, fragment: str) -> None:
+    path = _write(tmp_path, _adapted_text())
+    _assert_message(_error(path, (f"simulation.sumo_args={value}",)), path, key, fragment)
+
+
+# --- network.throughput_edge, network.count_edges ---------------------------------------------
+@pytest.mark.parametrize(
+    "path",
+    sorted(SCENARIOS_DIR.glob("*.toml")) + sorted((SCENARIOS_DIR / "paper").glob("*.toml")),
+    ids=lambda p: p.name,
+)
+def test_every_shipped_scenario_names_its_counting_edge(path: Path) -> None:
+    # throughput_edge has no default any more: the shipped scenarios keep counting on main_out.
+    assert tomllib.loads(path.read_text(encoding="utf-8"))["network"]["throughput_edge"] == "main_out"
+    scenario = load_scenario(path)
+    assert scenario.network.throughput_edge == "main_out"
+    assert scenario.network.count_edges == ("main_out",)
+
+
+def test_count_edges_default_extend_and_none(tmp_path: Path) -> None:
+    path = _write(tmp_path, _adapted_text())
+    assert load_scenario(path).network.count_edges == ("main_out",)
+    network = load_scenario(path, ['network.count_edges=["merge", "main_out"]']).network
+    assert network.count_edges == ("main_out", "merge")  # throughput_edge first, no repeats
+    network = load_scenario(
+        path, ['network.throughput_edge=""', 'network.count_edges=["merge", "main_in"]']
+    ).network
+    assert (network.throughput_edge, network.count_edges) == (None, ("merge", "main_in"))
+    network = load_scenario(path, ['network.throughput_edge=""']).network
+    assert (network.throughput_edge, network.count_edges) == (None, ())
+    plain = scenario_to_dict(load_scenario(path, ['network.throughput_edge=""']))
+    assert plain["network"]["throughput_edge"] is None and plain["network"]["count_edges"] == []
+    del plain["source"]
+    assert scenario_from_dict(plain).network == network
+
+
+COUNT_EDGE_ERRORS = [
+    (
+        'network.count_edges=["merge", "main_ou"]',
+        "network.count_edges[1]",
+        "(did you mean 'main_out' or 'main_in'?)",
+    ),
+    ('network.count_edges=["nowhere_at_all"]', "network.count_edges[0]", "edge 'nowhere_at_all' is not in "),
+    ("network.count_edges=main_out", "network.count_edges", "expected a list of edge ids"),
+    ('network.count_edges=["merge", "merge"]', "network.count_edges[1]", "listed twice"),
+    ('network.count_edges=[""]', "network.count_edges[0]", "expected an edge id (a non-empty string)"),
+    ('network.throughput_edge=" "', "network.throughput_edge", "must not be blank"),
+]
+
+
+@pytest.mark.parametrize(
+    ("override", "key", "fragment"), COUNT_EDGE_ERRORS, ids=[c[0] for c in COUNT_EDGE_ERRORS]
+)
+def test_bad_count_edges_are_refused(tmp_path: Path, override: str, key: str, fragment: str) -> None:
+    path = _write(tmp_path, _adapted_text())
+    _assert_message(_error(path, (override,)), path, key, fragment)
+
+
+def test_counting_position_must_lie_on_every_counting_edge(tmp_path: Path) -> None:
+    from sumo_pcbf.scenario import _read_network_edges
+
+    edges = _read_network_edges(ONRAMP_NET)
+    shortest = min(edges, key=lambda edge: edges[edge])
+    path = _write(tmp_path, _adapted_text())
+    error = _error(
+        path, (f'network.count_edges=["{shortest}"]', f"network.throughput_pos_m={edges[shortest] + 1}")
+    )
+    _assert_message(error, path, "network.throughput_pos_m", f"(the length of edge {shortest!r})")
+
+
+# --- control.vtypes -------------------------------------------------------------------------------
+def test_control_vtypes_of_flows_and_route_files(tmp_path: Path) -> None:
+    path = _write(tmp_path, _adapted_text())
+    assert load_scenario(path).control.vtypes == ()
+    assert load_scenario(path, ['control.vtypes=["car"]']).control.vtypes == ("car",)
+    _assert_message(
+        _error(path, ('control.vtypes=["cars"]',)),
+        path,
+        "control.vtypes[0]",
+        "vType 'cars' is not defined by the demand (did you mean 'car'?)",
+    )
+    cfg_path = _user_setup(tmp_path)
+    scenario = load_scenario(DEFAULT_PATH, ['control.vtypes=["truck", "DEFAULT_VEHTYPE"]'], sumocfg=cfg_path)
+    assert scenario.control.vtypes == ("truck", "DEFAULT_VEHTYPE")
+    message = _assert_message(
+        _sumocfg_error(DEFAULT_PATH, cfg_path, ('control.vtypes=["car"]',)),
+        DEFAULT_PATH,
+        "control.vtypes[0]",
+        "its vTypes are: 'passenger', 'truck'",
+    )
+    assert message.endswith('(in --set control.vtypes=["car"])')
+
+
+@pytest.mark.parametrize(
+    ("override", "key", "fragment"),
+    [
+        ('control.vtypes="car"', "control.vtypes", "expected a list of vType ids"),
+        ("control.vtypes=[1]", "control.vtypes[0]", "expected a vType id (a non-empty string), got 1"),
+        ('control.vtypes=["car", "car"]', "control.vtypes[1]", "listed twice"),
+    ],
+)
+def test_bad_control_vtypes_are_refused(tmp_path: Path, override: str, key: str, fragment: str) -> None:
+    path = _write(tmp_path, _adapted_text())
+    _assert_message(_error(path, (override,)), path, key, fragment)
+
+
+def test_control_vtypes_check_is_skipped_for_unreadable_route_files(tmp_path: Path) -> None:
+    (tmp_path / "broken.rou.xml").write_text("<routes><vType id='a'", encoding="utf-8")
+    path = _no_flows(tmp_path, 'route_files = ["broken.rou.xml"]')
+    scenario = load_scenario(path, ["demand.flows=[]", 'control.vtypes=["anything"]'])
+    assert scenario.control.vtypes == ("anything",)  # SUMO reports the broken file when it loads it
+
+
+def test_step_lengths_from_0_05_to_0_5_are_accepted(tmp_path: Path) -> None:
+    path = _write(tmp_path, _adapted_text())
+    for step in (0.05, 0.1, 0.2, 0.25, 0.5):
+        assert load_scenario(path, [f"simulation.step_length_s={step}"]).simulation.step_length_s == step

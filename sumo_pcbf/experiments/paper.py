@@ -183,7 +183,9 @@ class _Recorder:
         self.dt = math.nan
 
     def __call__(self, rec) -> None:
-        self.a_min, self.a_max = rec.a_min, rec.a_max
+        if np.any(rec.controlled):  # the filter's bounds (every car of the paper has the same)
+            self.a_min = float(np.min(rec.a_min[rec.controlled]))
+            self.a_max = float(np.max(rec.a_max[rec.controlled]))
         intervened = np.zeros(len(rec.ids), dtype=bool)
         if rec.filter_result is not None:
             intervened[np.flatnonzero(rec.controlled)] = rec.filter_result.intervened

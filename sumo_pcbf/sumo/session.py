@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import shutil
 import sys
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
@@ -51,16 +52,23 @@ def sumo_command(
     time_to_teleport_s: float,
     end_s: float,
     outputs: dict[str, Path] | None = None,
+    sumocfg: Path | None = None,
+    begin_s: float = 0.0,
+    extra: Sequence[str] = (),
 ) -> list[str]:
     """The SUMO command line: explicit seed and step, collisions counted including junctions.
 
     ``--collision.action warn`` keeps colliding vehicles in the run (the default teleports them),
     ``--collision.check-junctions`` counts crashes inside junctions, and ``--collision.mingap-factor 0``
-    counts only real overlaps (the default counts any gap under minGap).
+    counts only real overlaps (the default counts any gap under minGap). With a ``sumocfg`` SUMO
+    reads the user's configuration first (``-c``) and every option here overrides its value (SUMO:
+    later options win); ``extra`` (``simulation.sumo_args``) comes last, verbatim, and an option it
+    names replaces this function's own (SUMO refuses an option given twice on the command line).
     """
-    cmd = [
-        binary,
+    cmd = [binary, *(("-c", str(sumocfg)) if sumocfg is not None else ())]
+    cmd += [
         "--net-file", str(net_file),
+        "--begin", repr(float(begin_s)),
         "--step-length", repr(float(step_length_s)),
         "--seed", str(int(seed)),
         "--end", repr(float(end_s)),
@@ -84,7 +92,21 @@ def sumo_command(
     }
     for key, path in (outputs or {}).items():
         cmd += [flags[key], str(path)]
-    return cmd
+    named = {arg for arg in extra if _is_option(arg)}
+    if named:
+        kept, k = [cmd[0]], 1
+        while k < len(cmd):
+            takes_value = k + 1 < len(cmd) and not _is_option(cmd[k + 1])
+            if cmd[k] not in named:
+                kept += cmd[k : k + 1 + takes_value]
+            k += 1 + takes_value
+        cmd = kept
+    return cmd + list(extra)
+
+
+def _is_option(arg: str) -> bool:
+    """``--name`` or ``-n``, not a negative number such as ``-1``."""
+    return arg.startswith("-") and not arg[1:2].isdigit()
 
 
 @dataclass

@@ -1,0 +1,50 @@
+"""Stop points: the kinematic row that keeps a vehicle able to stop before a point, free of SUMO.
+
+A stop point is a place a controlled vehicle must not pass for now: a stop line on red (or on
+yellow when it can still stop), a link that is closed because the vehicle has to yield, or the end
+of a lane its route must leave. With ``d`` the distance from the front bumper to the point [m],
+``v`` the speed now and ``u = v + a dt`` the speed after the step, the vehicle can still stop in
+time, braking at ``b`` [m/s^2] from the next step on, if
+
+    Euler update (SUMO's default, x += u dt):          u dt + u^2 / (2 b) <= d
+    ballistic update (x += (v + u) dt / 2):   (v + u) dt / 2 + u^2 / (2 b) <= d
+
+The Euler form is conservative for SUMO's discrete braking: braking at ``b`` per step from ``u``
+covers ``dt * sum_m max(0, u - m b dt) <= u dt + u^2 / (2 b)`` (the difference is
+``b dt^2 (M + f^2) / 2 >= 0`` with ``u = (M + f) b dt``); the ballistic form is exact. Solving for
+the largest ``u`` gives one upper-bound row per stop point, ``a <= (u_max - v) / dt``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+
+__all__ = ["can_stop", "stop_accel_bound", "stop_speed"]
+
+
+def stop_speed(
+    dist: ArrayLike, decel: ArrayLike, dt: float, ballistic: bool = False, speed=0.0
+) -> FloatArray:
+    """Largest speed after the step [m/s] from which braking at ``decel`` stops within ``dist`` [m]."""
+    d = np.maximum(np.asarray(dist, dtype=np.float64), 0.0)
+    b = np.asarray(decel, dtype=np.float64)
+    if ballistic:
+        disc = 0.25 * (b * dt) ** 2 + 2.0 * b * d - b * np.asarray(speed, dtype=np.float64) * dt
+        return np.maximum(-0.5 * b * dt + np.sqrt(np.maximum(disc, 0.0)), 0.0)
+    return -b * dt + np.sqrt((b * dt) ** 2 + 2.0 * b * d)
+
+
+def stop_accel_bound(
+    speed: ArrayLike, dist: ArrayLike, decel: ArrayLike, dt: float, ballistic: bool = False
+) -> FloatArray:
+    """The row ``a <= (u_max - v) / dt`` [m/s^2] that keeps the stop point reachable (module docstring)."""
+    v = np.asarray(speed, dtype=np.float64)
+    return (stop_speed(dist, decel, dt, ballistic, v) - v) / dt
+
+
+def can_stop(speed: ArrayLike, dist: ArrayLike, decel: ArrayLike, dt: float, ballistic: bool = False):
+    """Whether braking at ``decel`` from now on still stops before the point (the row is feasible)."""
+    return stop_accel_bound(speed, dist, decel, dt, ballistic) >= -np.asarray(decel, dtype=np.float64) - 1e-9

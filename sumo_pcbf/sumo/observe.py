@@ -1,0 +1,261 @@
+"""The two ends of a step that touch SUMO: observe (SUMO -> arrays) and actuate (arrays -> SUMO).
+
+Everything here takes the SUMO API module (``libsumo`` or ``traci``) as an argument, so the same code
+runs in the batteries-included loop, in a user's TraCI script and in sumo-gui. Reads are one getter
+per vehicle and variable through ``map`` (the fastest libsumo offers); route queries are asked only
+of the controlled vehicles that need them:
+
+- ``getLeader(veh, horizon)`` (SUMO follows the vehicle's own route across junctions and diverges)
+  for vehicles whose lane-graph line ends within the horizon and feeds other lines, where the lane
+  table alone cannot know which branch the vehicle takes;
+- ``getBestLanes`` when a vehicle enters a lane (cached per lane): how many lane changes its route
+  needs from here, and how far it can drive on this lane;
+- ``getNextTLS`` on lanes that approach a signal (:mod:`sumo_pcbf.sumo.roadrules`): the first signal
+  ahead that is red (or yellow) is a stop point.
+
+Positions are SUMO's own: the front bumper ``getPosition`` and the heading ``getAngle`` (navigation
+degrees: 0 north, clockwise), so centres ``front - L/2 e`` are right on bends too.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from itertools import repeat
+from types import ModuleType
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..pairs import LaneTable
+from .roadrules import RoadRules
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+BoolArray = NDArray[np.bool_]
+
+__all__ = [
+    "RouteView",
+    "Snapshot",
+    "read_motion",
+    "read_new_vehicles",
+    "red_light_crossings",
+    "route_view",
+    "set_accelerations",
+    "signal_states",
+    "vehicles_by_lane",
+]
+
+RED_STATES = frozenset("rRu")  # red, red-yellow: never enter
+YELLOW_STATES = frozenset("yY")  # stop if the vehicle still can
+SIGNAL_STATES = RED_STATES | YELLOW_STATES | frozenset("gG")
+
+
+@dataclass
+class RouteView:
+    """What each controlled vehicle's route says this step (arrays of the snapshot's length)."""
+
+    leader: IntArray  # vehicle index of the leader along the route (-1: none or not asked)
+    leader_gap: FloatArray  # front-to-front distance to it [m]
+    asked_leader: BoolArray  # whether the route leader was asked (then it replaces the table's)
+    change_target: IntArray  # lane-table index of the lane the route needs next (-1: none)
+    lane_end_m: FloatArray  # distance the vehicle can still drive on its lane sequence [m] (inf)
+    stop_m: FloatArray  # distance to the first closed link ahead [m] (inf: none)
+    stop_yellow: BoolArray  # that link is yellow: stop only if the vehicle still can
+
+
+@dataclass
+class Snapshot:
+    """SUMO's state of every vehicle on the network this step (arrays of length n)."""
+
+    time_s: float
+    ids: list[str]
+    uid: IntArray
+    lane: IntArray  # lane-table index (-1: not on the table)
+    lanepos: FloatArray  # [m] front bumper along the lane
+    speed: FloatArray  # [m/s]
+    front: FloatArray  # (n, 2) [m] SUMO's position
+    heading: FloatArray  # (n, 2) unit vectors from SUMO's angle
+    centre: FloatArray  # (n, 2) [m]
+    velocity: FloatArray  # (n, 2) [m/s]
+    length: FloatArray
+    width: FloatArray
+    controlled: BoolArray
+    designated: BoolArray
+    new: IntArray  # indices of vehicles seen for the first time
+    route: RouteView | None = None
+    red_crossings: int = 0
+
+
+def vehicles_by_lane(sim: ModuleType, table: LaneTable, last_count: int) -> tuple[list[str], IntArray]:
+    """All vehicles and their lane indices.
+
+    With more vehicles than lanes, one ``lane.getLastStepVehicleIDs`` call per lane gives both at
+    once; with fewer, the per-vehicle way is cheaper. Vehicles not on a lane (teleporting) are in
+    neither.
+    """
+    lane_ids = table.lane_ids
+    if last_count > len(lane_ids):
+        per_lane = list(map(sim.lane.getLastStepVehicleIDs, lane_ids))
+        counts = np.fromiter(map(len, per_lane), dtype=np.intp, count=len(per_lane))
+        ids = [vid for group in per_lane for vid in group]
+        if len(set(ids)) == len(ids):  # a continuous lane change lists a vehicle twice
+            return ids, np.repeat(np.arange(len(lane_ids), dtype=np.intp), counts)
+    ids = list(sim.vehicle.getIDList())
+    return ids, table.index_of(list(map(sim.vehicle.getLaneID, ids)))
+
+
+def read_new_vehicles(sim: ModuleType, ids: list[str], new: IntArray, reg: Any, uid: IntArray) -> list[str]:
+    """Static facts of vehicles seen for the first time, into the registry; returns their vType ids."""
+    V = sim.vehicle
+    vtypes = []
+    for k in new.tolist():
+        vid, u = ids[k], uid[k]
+        reg.length[u] = V.getLength(vid)
+        reg.width[u] = V.getWidth(vid)
+        reg.min_gap[u] = V.getMinGap(vid)
+        reg.speed_factor[u] = V.getSpeedFactor(vid)
+        reg.accel[u] = V.getAccel(vid)
+        reg.decel[u] = V.getDecel(vid)
+        reg.emergency_decel[u] = V.getEmergencyDecel(vid)
+        vtypes.append(V.getTypeID(vid))
+    return vtypes
+
+
+def read_motion(sim: ModuleType, ids: list[str]) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Speed [m/s], lane position [m], front position (n, 2) [m] and unit heading (n, 2)."""
+    V, n = sim.vehicle, len(ids)
+    speed = np.fromiter(map(V.getSpeed, ids), dtype=np.float64, count=n)
+    lanepos = np.fromiter(map(V.getLanePosition, ids), dtype=np.float64, count=n)
+    front = np.array(list(map(V.getPosition, ids)), dtype=np.float64).reshape(n, 2)
+    angle = np.radians(90.0 - np.fromiter(map(V.getAngle, ids), dtype=np.float64, count=n))
+    heading = np.stack([np.cos(angle), np.sin(angle)], axis=1)
+    return speed, lanepos, front, heading
+
+
+def route_view(
+    sim: ModuleType,
+    snap: Snapshot,
+    table: LaneTable,
+    rules: RoadRules,
+    reg: Any,
+    horizon_m: float,
+    line_feeds_out: BoolArray,
+) -> RouteView:
+    """Ask SUMO what the routes of the controlled vehicles need (module docstring)."""
+    V = sim.vehicle
+    n = len(snap.ids)
+    ids, uid, lane, lanepos = snap.ids, snap.uid, snap.lane, snap.lanepos
+    known = lane >= 0
+    ctrl = np.flatnonzero(snap.controlled & known)
+    view = RouteView(
+        leader=np.full(n, -1, dtype=np.intp),
+        leader_gap=np.full(n, np.inf),
+        asked_leader=np.zeros(n, dtype=bool),
+        change_target=np.full(n, -1, dtype=np.intp),
+        lane_end_m=np.full(n, np.inf),
+        stop_m=np.full(n, np.inf),
+        stop_yellow=np.zeros(n, dtype=bool),
+    )
+    if ctrl.size == 0:
+        return view
+    lane_c = lane[ctrl]
+    line_c = table.line[lane_c]
+    to_line_end = table.line_length[line_c] - (table.s0[lane_c] + lanepos[ctrl])
+    ask = ctrl[(to_line_end < horizon_m) & line_feeds_out[line_c]]
+    if ask.size:
+        view.asked_leader[ask] = True
+        position = {vid: k for k, vid in enumerate(ids)}
+        for k, found in zip(
+            ask.tolist(), map(V.getLeader, [ids[k] for k in ask], repeat(horizon_m)), strict=True
+        ):
+            if found is None or found[0] == "" or found[0] not in position:
+                continue
+            j = position[found[0]]
+            # SUMO's gap is bumper to bumper minus the follower's minGap.
+            view.leader[k] = j
+            view.leader_gap[k] = found[1] + reg.min_gap[uid[k]] + snap.length[j]
+    # Lane changes the route needs: cached per (vehicle, lane), asked when the vehicle enters a lane.
+    stale = ctrl[reg.best_lane[uid[ctrl]] != lane_c]
+    for k in stale.tolist():
+        offset, length = 0, np.inf
+        lane_id = table.lane_ids[lane[k]]
+        for entry in V.getBestLanes(ids[k]):
+            if entry[0] == lane_id:
+                offset, length = int(entry[3]), float(entry[1])
+                break
+        u = uid[k]
+        reg.best_lane[u], reg.best_offset[u], reg.best_length[u] = lane[k], offset, length
+    offset = reg.best_offset[uid[ctrl]]
+    target = np.where(offset > 0, rules.left[lane_c], np.where(offset < 0, rules.right[lane_c], -1))
+    view.change_target[ctrl] = target
+    view.lane_end_m[ctrl] = np.where(offset != 0, reg.best_length[uid[ctrl]] - lanepos[ctrl], np.inf)
+    # Signals ahead that are not green, on lanes that approach one.
+    near = ctrl[rules.approach[lane_c]]
+    for k in near.tolist():
+        view.stop_m[k], view.stop_yellow[k] = _first_signal_stop(V, ids[k], horizon_m)
+    return view
+
+
+def _first_signal_stop(V, vid: str, horizon_m: float) -> tuple[float, bool]:
+    """Distance [m] to the first signal ahead within the horizon that is not green, and whether it is
+    yellow (inf, False: none)."""
+    for _tls, _link, dist, state in V.getNextTLS(vid):
+        if dist > horizon_m:
+            break
+        if state in RED_STATES:
+            return float(dist), False
+        if state in YELLOW_STATES:
+            return float(dist), True
+    return np.inf, False
+
+
+def red_light_crossings(
+    sim: ModuleType,
+    rules: RoadRules,
+    prev_lane: IntArray,
+    lane: IntArray,
+    designated: BoolArray,
+    states: dict[str, str],
+) -> int:
+    """Designated vehicles that left a signalised lane in the last step through a link that is red.
+
+    ``states`` are the signals' states read after the step: SUMO switches signals before it moves
+    the vehicles, so a vehicle that waited at red and moved off on the first green step is not a
+    crossing, and one that crossed on the first red step is.
+    """
+    if not rules.tls_ids or not states:
+        return 0
+    moved = designated & (prev_lane >= 0) & (lane != prev_lane)
+    moved &= rules.has_tls_lane[np.maximum(prev_lane, 0)]
+    moved &= (rules.lane_key[np.maximum(prev_lane, 0)] >> 8) != (rules.lane_key[np.maximum(lane, 0)] >> 8)
+    moved = np.flatnonzero(moved)  # left a signalised lane for another edge (not a lane change)
+    count = 0
+    for k in moved.tolist():
+        links = np.flatnonzero(rules.tls_from == prev_lane[k])
+        used = links[(rules.tls_via[links] == lane[k]) | (rules.tls_to[links] == lane[k])]
+        if used.size == 0:
+            if links.size != 1:  # changed lane before the line, or skipped ahead: not a crossing
+                continue
+            used = links
+        link = int(used[0])
+        state = states.get(rules.tls_ids[rules.tls_index[link]], "")
+        if rules.tls_link[link] < len(state) and state[rules.tls_link[link]] in RED_STATES:
+            count += 1
+    del sim
+    return count
+
+
+def signal_states(sim: ModuleType, rules: RoadRules) -> dict[str, str]:
+    """The state string of every signal of the network now."""
+    get = sim.trafficlight.getRedYellowGreenState
+    return {tls: get(tls) for tls in rules.tls_ids}
+
+
+def set_accelerations(
+    sim: ModuleType, ids: list[str], vehicles: IntArray, accel: FloatArray, dt: float
+) -> None:
+    """Command each vehicle's acceleration for the next step (realised exactly under speed mode 32)."""
+    set_accel = sim.vehicle.setAcceleration
+    for k, a in zip(vehicles.tolist(), accel.tolist(), strict=True):
+        set_accel(ids[k], a, dt)

@@ -1,0 +1,80 @@
+"""The controller on small networks of every road situation a user's network has (tests/netcases.py).
+
+Each case runs from its own ``.sumocfg`` (as a user's network would), with every vehicle or half of
+them controlled, and asserts inside the loop (tests/invariants.py): the realised acceleration is
+the commanded one (or, in a yield zone, at most it), and no pair of controlled vehicles leaves the
+safe set, checked by brute force over all pairs from SUMO's own positions. At the end: no collision,
+no red-light crossing, no emergency stop, no vehicle standing on a lane for more than a minute, and
+every vehicle arrived at the end of its own route.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+
+import pytest
+from invariants import Checks
+from netcases import CASES, build_case
+
+from sumo_pcbf.runner import run
+from sumo_pcbf.scenario import load_scenario
+
+pytestmark = [pytest.mark.sumo, pytest.mark.slow]
+
+MAX_STANDING_S = 60.0
+
+
+def _run_case(name: str, penetration: float, tmp_path, controller: str = "pcbf-adaptive"):
+    case = build_case(name, tmp_path / "net")
+    # A minute more than the demand needs with SUMO's drivers, so every vehicle can arrive.
+    overrides = ["simulation.warmup_s=0", f"simulation.duration_s={case.duration_s + 60}"]
+    overrides += [f'control.controller="{controller}"', f"control.penetration={penetration}"]
+    scenario = load_scenario(None, overrides, sumocfg=case.sumocfg)
+    checks = Checks()
+    result = run(scenario, out_dir=tmp_path / "out", progress=False, **checks.kwargs())
+    trips = [t.attrib for t in ET.parse(tmp_path / "out" / "sumo" / "tripinfo.xml").getroot()]
+    return case, result.summary, checks, trips
+
+
+@pytest.mark.parametrize("penetration", [1.0, 0.5])
+@pytest.mark.parametrize("name", CASES)
+def test_case_is_safe_lawful_and_flowing(name, penetration, tmp_path):
+    case, s, checks, trips = _run_case(name, penetration, tmp_path)
+    assert s["status"] == "ok"
+    assert s["cavs_inserted"] > 0
+    assert s["collisions"] == 0
+    assert s["safe_set_violations"] == 0 and checks.sumo.violations == 0
+    assert s["red_light_violations"] == 0
+    assert s["emergency_stops"] == 0
+    assert s["teleports"] == 0
+    assert s["max_standing_s"] <= MAX_STANDING_S, s["max_standing_s"]
+    # Every vehicle reached the end of its own route (off-ramps and branches included).
+    assert len(trips) == s["vehicles_inserted"] > 0
+    wrong = [
+        t["id"] for t in trips if t["arrivalLane"].rsplit("_", 1)[0] != case.exits[t["id"].rpartition(".")[0]]
+    ]
+    assert not wrong
+    # The audit saw exactly the unsafe pairs a brute-force check from SUMO's positions saw.
+    assert checks.audit_unsafe == checks.sumo.unsafe_steps
+    assert checks.loop.checked_accel > 100
+
+
+def test_red_light_stops_every_controlled_vehicle(tmp_path):
+    """On the ramp meter, controlled ramp vehicles stop at red (counted by the audit: 0 crossings)
+    and the stop rows were used."""
+    case, s, _checks, trips = _run_case("ramp_metering", 1.0, tmp_path)
+    assert case.tls_ids and s["stop_row_steps"] > 0
+    assert s["red_light_violations"] == 0
+    ramp = [t for t in trips if t["id"].startswith("ramp.")]
+    assert ramp and max(float(t["waitingTime"]) for t in ramp) > 1.0  # someone waited at red
+
+
+def test_audit_matches_brute_force_where_pairs_are_unsafe():
+    """SUMO's own drivers follow closer than a 20 m radius: the audit's unsafe pairs equal a
+    brute-force all-pairs check from SUMO's positions at every step, and there are some."""
+    overrides = ['control.controller="sumo"', "control.penetration=1.0", "control.r_safe_m=20.0"]
+    overrides += ["simulation.duration_s=120", "simulation.warmup_s=0", "adaptive.reference_gap_m=30.0"]
+    checks = Checks(strict=False, r_safe=20.0)
+    run(None, overrides=overrides, progress=False, **checks.kwargs())
+    assert sum(checks.sumo.unsafe_steps) > 10
+    assert checks.audit_unsafe == checks.sumo.unsafe_steps
