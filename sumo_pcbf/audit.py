@@ -41,9 +41,9 @@ vehicle-steps whose realised deceleration ``(v(t) - v(t - dt)) / dt`` exceeds th
 deceleration; red-light crossings are detected in the observe stage (:mod:`sumo_pcbf.sumo.observe`)
 and counted here.
 
-Finding the pairs is a uniform grid of cell size ``max r_ij``: each vehicle is compared with the
-vehicles of its own and the neighbouring cells, O(n) for bounded density; nothing loops over
-vehicles in Python except over the (rare) unsafe pairs.
+Finding the pairs is a sweep along the axis the vehicles spread most on (:func:`near_pairs`):
+O(n log n) plus the pairs within ``max r_ij`` along that axis; nothing loops over vehicles in
+Python except over the (rare) unsafe pairs.
 """
 
 from __future__ import annotations
@@ -83,36 +83,29 @@ def pair_radius(r_safe: float, length_i: FloatArray, length_j: FloatArray) -> Fl
 
 
 def near_pairs(centre: FloatArray, reach: float) -> tuple[IntArray, IntArray]:
-    """Every pair ``i < j`` whose centres may be closer than ``reach`` [m] (a superset: same or
-    neighbouring grid cell of size ``reach``), as two index arrays."""
+    """Every pair ``i < j`` whose centres may be closer than ``reach`` [m], as two index arrays.
+
+    A sweep along the axis on which the vehicles spread most (roads are long and thin): after one
+    sort, the vehicles within ``reach`` ahead of each one along that axis are a contiguous range;
+    of those, the pairs also within ``reach`` on the other axis are kept. Each pair appears once.
+    """
     n = centre.shape[0]
     if n < 2 or not reach > 0:
         return np.zeros(0, np.intp), np.zeros(0, np.intp)
-    cell = np.floor(centre / reach).astype(np.int64)
-    cell -= cell.min(axis=0)
-    width = int(cell[:, 1].max()) + 3  # room for the y + 1 neighbour without wrapping
-    key = cell[:, 0] * width + cell[:, 1]
-    order = np.argsort(key, kind="stable")
-    sorted_key = key[order]
-    firsts, seconds = [], []
-    # Own cell (j after i in the sorted order), then 4 of the 8 neighbours: each pair once.
-    for offset in (0, width - 1, width, width + 1, 1):
-        target = sorted_key + offset
-        lo = np.searchsorted(sorted_key, target, side="left")
-        hi = np.searchsorted(sorted_key, target, side="right")
-        if offset == 0:
-            lo = np.arange(n) + 1
-        count = np.maximum(hi - lo, 0)
-        total = int(count.sum())
-        if total == 0:
-            continue
-        a = np.repeat(np.arange(n), count)
-        b = np.arange(total) - np.repeat(np.cumsum(count) - count, count) + np.repeat(lo, count)
-        firsts.append(order[a])
-        seconds.append(order[b])
-    if not firsts:
+    spread = np.ptp(centre, axis=0)
+    axis = int(spread[1] > spread[0])
+    order = np.argsort(centre[:, axis], kind="stable")
+    along = centre[order, axis]
+    end = np.searchsorted(along, along + reach, side="right")
+    count = end - np.arange(1, n + 1)
+    total = int(count.sum())
+    if total == 0:
         return np.zeros(0, np.intp), np.zeros(0, np.intp)
-    i, j = np.concatenate(firsts), np.concatenate(seconds)
+    first = np.repeat(np.arange(n), count)
+    second = np.arange(total) - np.repeat(np.cumsum(count) - count, count) + first + 1
+    i, j = order[first], order[second]
+    keep = np.abs(centre[i, 1 - axis] - centre[j, 1 - axis]) < reach
+    i, j = i[keep], j[keep]
     return np.minimum(i, j), np.maximum(i, j)
 
 
@@ -124,12 +117,14 @@ def conflict_mask(
     j: IntArray,
     velocity: FloatArray | None = None,
     lookahead_s: float = 0.0,
-) -> BoolArray:
+    both: bool = False,
+) -> BoolArray | tuple[BoolArray, BoolArray]:
     """Whether pairs ``(i, j)`` drive the same way with laterally overlapping bodies (module docstring).
 
     With ``velocity`` (n, 2) [m/s] and ``lookahead_s`` > 0, also the pairs whose lateral offset,
     closing at its current rate, would overlap within ``lookahead_s`` [s]: two roads that converge
     (a ramp drawn alongside a motorway) become a pair before their vehicles are side by side.
+    ``both``: return ``(now, with_lookahead)`` from one pass.
     """
     e_i, e_j = heading[i], heading[j]
     same_way = np.einsum("pk,pk->p", e_i, e_j) > SAME_WAY_COS
@@ -137,12 +132,16 @@ def conflict_mask(
     mean /= np.maximum(np.linalg.norm(mean, axis=1), 1e-12)[:, None]
     dx = centre[j] - centre[i]
     signed = mean[:, 0] * dx[:, 1] - mean[:, 1] * dx[:, 0]
-    if velocity is not None and lookahead_s > 0:
-        dv = velocity[j] - velocity[i]
-        rate = mean[:, 0] * dv[:, 1] - mean[:, 1] * dv[:, 0]  # d(signed)/dt [m/s]
-        closing = np.minimum(0.0, np.sign(signed) * rate)  # < 0 while the offset shrinks
-        signed = np.sign(signed) * np.maximum(0.0, np.abs(signed) + closing * lookahead_s)
-    return same_way & (np.abs(signed) < 0.5 * (width[i] + width[j]) + LATERAL_MARGIN_M)
+    lateral = np.abs(signed)
+    limit = 0.5 * (width[i] + width[j]) + LATERAL_MARGIN_M
+    now = same_way & (lateral < limit)
+    if velocity is None or lookahead_s <= 0:
+        return (now, now) if both else now
+    dv = velocity[j] - velocity[i]
+    rate = mean[:, 0] * dv[:, 1] - mean[:, 1] * dv[:, 0]  # d(signed)/dt [m/s]
+    closing = np.minimum(0.0, np.sign(signed) * rate)  # < 0 while the offset shrinks
+    ahead = same_way & (lateral + closing * lookahead_s < limit)
+    return (now, ahead) if both else ahead
 
 
 @dataclass
@@ -233,12 +232,16 @@ class SafetyAudit:
         return float(pair_radius(self.r_safe, length.max(), length.max())) if length.size else 0.0
 
     def step(
-        self, s: AuditInput, candidates: tuple[IntArray, IntArray] | None = None
+        self,
+        s: AuditInput,
+        candidates: tuple[IntArray, IntArray] | None = None,
+        conflict: BoolArray | None = None,
     ) -> tuple[IntArray, IntArray, FloatArray, BoolArray]:
         """Audit one step (module docstring) and update the figures.
 
         ``candidates``: pairs ``i < j`` from :func:`near_pairs` with a reach of at least
-        :meth:`reach` (found here when not given).
+        :meth:`reach` (found here when not given); ``conflict``: their :func:`conflict_mask`
+        (computed here when not given).
         """
         f = self.figures
         uid = s.uid
@@ -253,10 +256,10 @@ class SafetyAudit:
 
         self._standing(s, here_before)
         i, j = near_pairs(s.centre, self.reach(s.length)) if candidates is None else candidates
-        involved = s.controlled[i] | s.controlled[j]
-        i, j = i[involved], j[involved]
-        conflict = conflict_mask(s.centre, s.heading, s.width, i, j)
-        i, j = i[conflict], j[conflict]
+        if conflict is None:
+            conflict = conflict_mask(s.centre, s.heading, s.width, i, j)
+        keep = conflict & (s.controlled[i] | s.controlled[j])
+        i, j = i[keep], j[keep]
         dx = s.centre[i] - s.centre[j]
         dist = np.sqrt(np.einsum("pk,pk->p", dx, dx))
         r = pair_radius(self.r_safe, s.length[i], s.length[j])

@@ -71,7 +71,6 @@ SPEED_MODE_TAKEOVER = 32  # no SUMO clamps: the commanded acceleration is realis
 SPEED_MODE_YIELD = 9  # safe speed + right of way: SUMO may slow the command down, never speed it up
 LANE_END_MARGIN_M = 1.0  # [m] stop this far before the end of a lane that must be left
 STOP_LINE_MARGIN_M = 0.5  # [m] stop this far before a closed link
-NEAR_LOOKAHEAD_S = 3.0  # [s] roads converging laterally pair their vehicles this long before they overlap
 COURTESY_M = 100.0  # [m] a merger this close to its lane's end is let in by the controlled follower
 NEAR_REACH_R_SAFE = 3.0
 """Vehicles ahead whose bodies overlap the ego's path within this many ``R_safe`` are conflict pairs
@@ -177,6 +176,7 @@ class _Registry:
         ("best_lane", np.intp, -1),
         ("best_offset", np.int64, 0),
         ("best_length", np.float64, np.inf),
+        ("best_target", np.intp, -1),
     )
 
     def ensure(self, n: int) -> None:
@@ -254,15 +254,14 @@ def _sorted_pairs(ego, other, kind, gap) -> ConflictPairs:
 
 
 def with_near_leaders(pairs: ConflictPairs, snap: Any, i: IntArray, j: IntArray) -> ConflictPairs:
-    """Add a LEADER pair for every vehicle ahead of a controlled ego, among the candidate pairs
-    ``(i, j)``, whose body overlaps the ego's path (:func:`sumo_pcbf.audit.conflict_mask`) and that
-    is not a pair of that ego already: what the lane graph cannot relate (the two branches just
-    after a diverge, a vehicle half across a lane change) the filter still sees. ``gap_m`` is the
-    front-to-front distance along the ego's heading [m]."""
+    """Add a LEADER pair for every vehicle ahead of a controlled ego, among the pairs ``(i, j)``
+    whose bodies overlap laterally (:func:`sumo_pcbf.audit.conflict_mask`) or whose lanes do
+    somewhere (:class:`~sumo_pcbf.sumo.roadrules.RoadRules`), and that is not yet a pair of that
+    ego: what the lane graph cannot relate (the two branches just after a diverge, a ramp drawn
+    alongside a motorway) the filter still sees. ``gap_m`` is the front-to-front distance along
+    the ego's heading [m]."""
     if i.size == 0:
         return pairs
-    keep = conflict_mask(snap.centre, snap.heading, snap.width, i, j, snap.velocity, NEAR_LOOKAHEAD_S)
-    i, j = i[keep], j[keep]
     ego = np.concatenate([i, j])
     other = np.concatenate([j, i])
     along = np.einsum("pk,pk->p", snap.front[other] - snap.front[ego], snap.heading[ego])
@@ -396,8 +395,12 @@ class PcbfController:
 
             rules = RoadRules.from_net(scenario.network.net_file, table, self.horizon)
         self.rules = rules
-        self.line_feeds_out = np.zeros(table.n_lines, dtype=bool)
-        self.line_feeds_out[table.feeds[:, 0].astype(np.intp)] = True
+        feeds_out = np.zeros(table.n_lines, dtype=bool)
+        feeds_out[table.feeds[:, 0].astype(np.intp)] = True
+        # Per lane: distance from its start to the end of its line where the line feeds others.
+        self.lane_line_end = np.where(
+            feeds_out[table.line], table.line_length[table.line] - table.s0, -np.inf
+        )
         self.registry = _Registry()
         self.registry.ensure(64)
         self._last_count = 0
@@ -459,7 +462,7 @@ class PcbfController:
         )
         if self.takeover:
             snap.route = obs.route_view(
-                sim, snap, self.table, self.rules, reg, self.horizon, self.line_feeds_out
+                sim, snap, self.table, self.rules, reg, self.horizon, self.lane_line_end
             )
         if self.rules.tls_ids:
             prev_lane = np.where(reg.seen_step[uid] == self.step_index - 1, reg.lane_now[uid], -1)
@@ -517,8 +520,18 @@ class PcbfController:
         )
         pairs = with_route_leaders(pairs, snap.route)
         reach = max(NEAR_REACH_R_SAFE * self.r_safe, self.audit.reach(snap.length))
-        self._near = near_pairs(snap.centre, reach)
-        return with_near_leaders(pairs, snap, *self._near)
+        i, j = near_pairs(snap.centre, reach)
+        now = conflict_mask(snap.centre, snap.heading, snap.width, i, j)
+        self._near = (i, j, now)
+        # Vehicles on lanes that overlap somewhere (a ramp drawn alongside a motorway, the
+        # branches of a diverge) are pairs before their bodies overlap.
+        overlap = self.rules.overlapping
+        near = now
+        if overlap.size:
+            key = snap.lane[i].astype(np.int64) * self.table.n_lanes + snap.lane[j]
+            at = np.minimum(np.searchsorted(overlap, key), overlap.size - 1)
+            near = now | ((overlap[at] == key) & (snap.lane[i] >= 0) & (snap.lane[j] >= 0))
+        return with_near_leaders(pairs, snap, i[near], j[near])
 
     # -- styles ------------------------------------------------------------------------------
     def _styles(self, snap, pairs: ConflictPairs):
@@ -772,9 +785,7 @@ class PcbfController:
         return pending, open_
 
     # -- actuate -----------------------------------------------------------------------------
-    def _actuate(
-        self, sim: ModuleType, snap, accel: FloatArray, pending: BoolArray, lc_open: BoolArray
-    ) -> None:
+    def _actuate(self, sim: ModuleType, snap, accel, pending, lc_open, yielding) -> None:
         """Accelerations for the next step, and lane-change modes where the gate changed its mind."""
         from .sumo.observe import set_accelerations
 
@@ -788,7 +799,7 @@ class PcbfController:
             V.setLaneChangeMode(snap.ids[k], int(want[k]))
             reg.lc_mode[uid[k]] = want[k]
         # In a yield zone SUMO's right of way and safe speed stay on top of the command.
-        mode = np.where(self._yielding(snap), SPEED_MODE_YIELD, SPEED_MODE_TAKEOVER)
+        mode = np.where(yielding, SPEED_MODE_YIELD, SPEED_MODE_TAKEOVER)
         for k in np.flatnonzero(snap.controlled & (reg.speed_mode[uid] != mode)).tolist():
             V.setSpeedMode(snap.ids[k], int(mode[k]))
             reg.speed_mode[uid[k]] = mode[k]
@@ -818,11 +829,12 @@ class PcbfController:
         stop_m = self._stop_points(snap, lc_open)
         row_veh, row_c, row_d = self._rows(snap, pairs, geo, alpha, lc_open, partner_alpha, stop_m)
         result, a_nom, accel = self._filter(snap, pairs, pending, stop_m, row_veh, row_c, row_d)
-        if accel.size or np.any(snap.controlled):
-            self._actuate(sim, snap, accel, pending, lc_open)
+        yielding = self._yielding(snap)
+        if accel.size:
+            self._actuate(sim, snap, accel, pending, lc_open, yielding)
         unsafe = self._audit(snap)
         self._remember(snap, pairs, alpha)
-        return self._record(snap, pairs, geo, alpha, a_nom, accel, result, unsafe)
+        return self._record(snap, pairs, geo, alpha, a_nom, accel, result, unsafe, yielding)
 
     def _filter(self, snap, pairs, pending, stop_m, row_veh, row_c, row_d):
         """Nominal accelerations and one batched filter call for every controlled vehicle."""
@@ -850,8 +862,10 @@ class PcbfController:
         lane = snap.lane
         lane_key = np.where(lane >= 0, self.rules.lane_key[np.maximum(lane, 0)], -1)
         self.counters["vehicle_steps"] += len(snap.ids)
+        i, j, conflict = self._near
         return self.audit.step(
-            candidates=self._near,
+            candidates=(i, j),
+            conflict=conflict,
             s=AuditInput(
                 time_s=snap.time_s,
                 uid=uid,
@@ -883,7 +897,7 @@ class PcbfController:
         )
         self.step_index += 1
 
-    def _record(self, snap, pairs, geo, alpha, a_nom, accel, result, unsafe) -> StepRecord:
+    def _record(self, snap, pairs, geo, alpha, a_nom, accel, result, unsafe, yielding) -> StepRecord:
         n = len(snap.ids)
         ci = np.flatnonzero(snap.controlled)
         reg, uid = self.registry, snap.uid
@@ -938,7 +952,7 @@ class PcbfController:
             *pair_arrays,
             alpha,
             result,
-            self._yielding(snap),
+            yielding,
             snap.designated,
             *unsafe,
         )

@@ -212,3 +212,18 @@ def test_sumocfg_value_refused_by_the_scenario_names_the_config(tmp_path, capsys
         "simulation.step_length_s: must be in (0, 1], got 2.0" in line
         and f"(from {cfg}: step-length '2')" in line
     )
+
+
+@pytest.mark.sumo
+def test_terminal_summary_warns_when_anything_unsafe_happened(tmp_path, capsys):
+    """SUMO's own drivers (controller sumo, every vehicle designated) come within a 20 m radius:
+    the run says so in a WARNING line, and a clean run prints none."""
+    short = ["--set", "simulation.duration_s=60", "--set", "simulation.warmup_s=0"]
+    unsafe = ["--set", 'control.controller="sumo"', "--set", "control.penetration=1.0"]
+    unsafe += ["--set", "control.r_safe_m=20.0", "--set", "adaptive.reference_gap_m=30.0"]
+    assert main(["run", "--out", str(tmp_path / "a"), *short, *unsafe]) == 0
+    out = capsys.readouterr().out
+    warning = [line for line in out.splitlines() if "WARNING" in line]
+    assert len(warning) == 1 and "safe_set_violations" in warning[0]
+    assert main(["run", "--out", str(tmp_path / "b"), *short]) == 0
+    assert "WARNING" not in capsys.readouterr().out

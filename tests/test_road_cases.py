@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 
+import numpy as np
 import pytest
 from invariants import Checks
 from netcases import CASES, build_case
@@ -78,3 +79,52 @@ def test_audit_matches_brute_force_where_pairs_are_unsafe():
     run(None, overrides=overrides, progress=False, **checks.kwargs())
     assert sum(checks.sumo.unsafe_steps) > 10
     assert checks.audit_unsafe == checks.sumo.unsafe_steps
+
+
+@pytest.mark.parametrize(("name", "step"), [("ramp_metering", 0.05), ("ramp_metering", 0.5), ("trucks", 0.5)])
+def test_step_lengths_from_0_05_to_0_5(name, step, tmp_path):
+    """The same guarantees at SUMO's other common step lengths (stop rows and margins follow dt)."""
+    case = build_case(name, tmp_path / "net")
+    overrides = ["simulation.warmup_s=0", f"simulation.duration_s={case.duration_s + 60}"]
+    overrides += [f"simulation.step_length_s={step}", "control.penetration=1.0"]
+    checks = Checks(dt=step)
+    result = run(load_scenario(None, overrides, sumocfg=case.sumocfg), progress=False, **checks.kwargs())
+    s = result.summary
+    assert s["step_length_s"] == step
+    assert s["collisions"] == 0 and s["safe_set_violations"] == 0 and checks.sumo.violations == 0
+    assert s["red_light_violations"] == 0 and s["emergency_stops"] == 0
+    assert s["vehicles_arrived"] == s["vehicles_inserted"] > 0
+    assert s["max_standing_s"] <= MAX_STANDING_S
+
+
+def test_control_vtypes_and_each_vehicle_its_own_limits(tmp_path):
+    """Only the named vTypes are controlled; a controlled truck brakes within its vType's decel."""
+    case = build_case("trucks", tmp_path / "net")
+    seen = {"truck_bounds": set(), "controlled": set()}
+
+    def on_step(rec):
+        for k in np.flatnonzero(rec.controlled):
+            seen["controlled"].add(rec.ids[k])
+            if "truck" in rec.ids[k]:
+                seen["truck_bounds"].add(float(rec.a_min[k]))
+
+    base = ["simulation.warmup_s=0", "control.penetration=1.0", "simulation.duration_s=120"]
+    run(load_scenario(None, base, sumocfg=case.sumocfg), progress=False, on_step=on_step)
+    assert seen["truck_bounds"] == {-3.5}  # the truck vType's decel, inside the scenario's -4.5
+    seen["controlled"].clear()
+    cars_only = load_scenario(None, [*base, 'control.vtypes=["car"]'], sumocfg=case.sumocfg)
+    summary = run(cars_only, progress=False, on_step=on_step).summary
+    assert seen["controlled"] and not any("truck" in vid for vid in seen["controlled"])
+    assert summary["cavs_inserted"] == len(seen["controlled"])
+
+
+def test_throughput_without_a_counting_edge_is_arrivals_per_hour(tmp_path):
+    case = build_case("lane_drop", tmp_path / "net")
+    scenario = load_scenario(None, ["simulation.warmup_s=30"], sumocfg=case.sumocfg)
+    assert not scenario.network.count_edges
+    s = run(scenario, out_dir=tmp_path / "out", progress=False).summary
+    assert s["throughput_counted_at"] == "arrivals"
+    trips = ET.parse(tmp_path / "out" / "sumo" / "tripinfo.xml").getroot()
+    late = sum(float(t.get("arrival")) >= 30.0 for t in trips)
+    assert late > 0
+    assert s["throughput_veh_per_h"] == pytest.approx(late * 3600.0 / (s["duration_s"] - 30.0))

@@ -1,11 +1,13 @@
 """The controller as a ``traci.StepListener``, for users who drive SUMO from their own TraCI script.
 
+    import sumolib
     import traci
     from sumo_pcbf.scenario import load_scenario
     from sumo_pcbf.sumo.listener import PcbfStepListener
 
-    traci.start(["sumo", "-n", "networks/onramp_2lane.net.xml", "-r", "my.rou.xml", "--step-length", "0.1"])
-    listener = PcbfStepListener(load_scenario("scenarios/onramp.toml"))
+    config = "networks/real/i24_nashville/i24_nashville.sumocfg"
+    traci.start([sumolib.checkBinary("sumo"), "-c", config, "--end", "120"])
+    listener = PcbfStepListener(load_scenario(None, sumocfg=config))
     traci.addStepListener(listener)
     while traci.simulation.getMinExpectedNumber() > 0:
         traci.simulationStep()          # the listener controls the P-CBF vehicles after every step
@@ -42,9 +44,18 @@ class PcbfStepListener(traci.StepListener):
         table = build_lane_table(scenario.network.net_file)
         geometry = LaneGeometry.from_net(scenario.network.net_file, table.lane_ids)
         seed = scenario.simulation.seed if seed is None else seed
-        self.controller = PcbfController(scenario, table, geometry, seed, on_step=on_step)
+        self.controller = PcbfController(
+            scenario, table, geometry, seed, on_step=on_step, ballistic=self._ballistic()
+        )
         self.records = 0
         self._checked = False
+
+    def _ballistic(self) -> bool:
+        """Whether the running SUMO uses the ballistic position update (the stop rows follow it)."""
+        try:
+            return str(self.sim.simulation.getOption("step-method.ballistic")).lower() == "true"
+        except Exception:  # not started yet, or a SUMO without getOption: SUMO's default (Euler)
+            return False
 
     def step(self, t: float = 0) -> bool:
         """Control every P-CBF vehicle for the next step; returning True keeps the listener."""

@@ -140,14 +140,17 @@ def route_view(
     rules: RoadRules,
     reg: Any,
     horizon_m: float,
-    line_feeds_out: BoolArray,
+    lane_line_end: FloatArray,
 ) -> RouteView:
-    """Ask SUMO what the routes of the controlled vehicles need (module docstring)."""
+    """Ask SUMO what the routes of the controlled vehicles need (module docstring).
+
+    ``lane_line_end`` (L,): distance from each lane's start to the end of its line [m] where that
+    line feeds other lines, ``-inf`` where it does not (no route leader to ask there).
+    """
     V = sim.vehicle
     n = len(snap.ids)
     ids, uid, lane, lanepos = snap.ids, snap.uid, snap.lane, snap.lanepos
-    known = lane >= 0
-    ctrl = np.flatnonzero(snap.controlled & known)
+    ctrl = np.flatnonzero(snap.controlled)  # controlled vehicles are on known lanes
     view = RouteView(
         leader=np.full(n, -1, dtype=np.intp),
         leader_gap=np.full(n, np.inf),
@@ -160,15 +163,13 @@ def route_view(
     if ctrl.size == 0:
         return view
     lane_c = lane[ctrl]
-    line_c = table.line[lane_c]
-    to_line_end = table.line_length[line_c] - (table.s0[lane_c] + lanepos[ctrl])
-    ask = ctrl[(to_line_end < horizon_m) & line_feeds_out[line_c]]
+    to_line_end = lane_line_end[lane_c] - lanepos[ctrl]
+    ask = ctrl[(to_line_end < horizon_m) & (to_line_end > -np.inf)]
     if ask.size:
         view.asked_leader[ask] = True
         position = {vid: k for k, vid in enumerate(ids)}
-        for k, found in zip(
-            ask.tolist(), map(V.getLeader, [ids[k] for k in ask], repeat(horizon_m)), strict=True
-        ):
+        found_all = map(V.getLeader, [ids[k] for k in ask], repeat(horizon_m))
+        for k, found in zip(ask.tolist(), found_all, strict=True):
             if found is None or found[0] == "" or found[0] not in position:
                 continue
             j = position[found[0]]
@@ -176,24 +177,30 @@ def route_view(
             view.leader[k] = j
             view.leader_gap[k] = found[1] + reg.min_gap[uid[k]] + snap.length[j]
     # Lane changes the route needs: cached per (vehicle, lane), asked when the vehicle enters a lane.
-    stale = ctrl[reg.best_lane[uid[ctrl]] != lane_c]
-    for k in stale.tolist():
-        offset, length = 0, np.inf
-        lane_id = table.lane_ids[lane[k]]
-        for entry in V.getBestLanes(ids[k]):
-            if entry[0] == lane_id:
-                offset, length = int(entry[3]), float(entry[1])
-                break
-        u = uid[k]
-        reg.best_lane[u], reg.best_offset[u], reg.best_length[u] = lane[k], offset, length
-    offset = reg.best_offset[uid[ctrl]]
-    target = np.where(offset > 0, rules.left[lane_c], np.where(offset < 0, rules.right[lane_c], -1))
-    view.change_target[ctrl] = target
-    view.lane_end_m[ctrl] = np.where(offset != 0, reg.best_length[uid[ctrl]] - lanepos[ctrl], np.inf)
+    uid_c = uid[ctrl]
+    stale = reg.best_lane[uid_c] != lane_c
+    if np.any(stale):
+        for k in ctrl[stale].tolist():
+            offset, length = 0, np.inf
+            lane_id = table.lane_ids[lane[k]]
+            for entry in V.getBestLanes(ids[k]):
+                if entry[0] == lane_id:
+                    offset, length = int(entry[3]), float(entry[1])
+                    break
+            u = uid[k]
+            reg.best_lane[u], reg.best_offset[u], reg.best_length[u] = lane[k], offset, length
+            target = rules.left[lane[k]] if offset > 0 else rules.right[lane[k]] if offset < 0 else -1
+            reg.best_target[u] = target
+    target = reg.best_target[uid_c]
+    changing = target >= 0
+    if np.any(changing):
+        k = ctrl[changing]
+        view.change_target[k] = target[changing]
+        view.lane_end_m[k] = reg.best_length[uid[k]] - lanepos[k]
     # Signals ahead that are not green, on lanes that approach one.
-    near = ctrl[rules.approach[lane_c]]
-    for k in near.tolist():
-        view.stop_m[k], view.stop_yellow[k] = _first_signal_stop(V, ids[k], horizon_m)
+    if rules.tls_ids:
+        for k in ctrl[rules.approach[lane_c]].tolist():
+            view.stop_m[k], view.stop_yellow[k] = _first_signal_stop(V, ids[k], horizon_m)
     return view
 
 

@@ -14,13 +14,18 @@
   links (``M``) and zipper links (``Z``, which the P-CBF negotiates) make no yield zone.
 - the traffic-light links: from lane, via lane, to lane, signal and link index, for the red-light
   audit (which link did a vehicle that left a lane just use).
+- ``overlapping`` (sorted keys ``a * L + b``, both orders): pairs of lanes on different lines whose
+  centre lines come closer than :data:`OVERLAP_M` somewhere while running the same way (within 60
+  degrees). Their vehicles can touch without ever sharing a lane: a ramp drawn alongside a
+  motorway, or the two branches of a diverge; the controller pairs them (``cosim``).
 """
 
 from __future__ import annotations
 
 import heapq
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from itertools import pairwise
 
 import numpy as np
 from numpy.typing import NDArray
@@ -31,6 +36,9 @@ IntArray = NDArray[np.intp]
 BoolArray = NDArray[np.bool_]
 
 __all__ = ["CONDITIONAL_STATES", "RoadRules"]
+
+OVERLAP_M = 2.5  # [m] lane centre lines closer than this let two cars' bodies overlap
+SHAPE_STEP_M = 1.0  # [m] lane shapes are sampled this densely to find overlaps
 
 CONDITIONAL_STATES = frozenset("msw=o")
 """SUMO link states of links without a signal that may be closed for an approaching vehicle."""
@@ -51,6 +59,7 @@ class RoadRules:
     tls_to: IntArray  # (K,) the lane it enters
     tls_index: IntArray  # (K,) index of the signal in tls_ids
     tls_link: IntArray  # (K,) link index in the signal's state string
+    overlapping: NDArray[np.int64] = field(default_factory=lambda: np.zeros(0, np.int64))
 
     @property
     def has_tls_lane(self) -> BoolArray:
@@ -118,7 +127,9 @@ class RoadRules:
                 at_junction[k] = True
         yield_zone = _within_upstream(at_junction, predecessors, table.length, horizon_m)
         tls = np.array(rows, dtype=np.intp).reshape(-1, 5)
+        shapes = [net.getLane(lane_id).getShape() for lane_id in table.lane_ids]
         return cls(
+            overlapping=_overlapping_lanes(shapes, table.line),
             lane_key=lane_key,
             left=left,
             right=right,
@@ -156,3 +167,31 @@ def _within_upstream(
                 dist[p] = nd
                 heapq.heappush(heap, (nd, p))
     return dist - length <= horizon_m
+
+
+def _overlapping_lanes(shapes: list, line: IntArray) -> NDArray[np.int64]:
+    """Sorted keys ``a * L + b`` of lane pairs on different lines whose centre lines come within
+    :data:`OVERLAP_M` of each other running the same way (sampled every :data:`SHAPE_STEP_M`)."""
+    from ..audit import SAME_WAY_COS, near_pairs
+
+    points, directions, owner = [], [], []
+    for k, shape in enumerate(shapes):
+        pts = np.asarray(shape, dtype=np.float64)[:, :2]
+        for a, b in pairwise(pts):
+            seg = b - a
+            length = float(np.hypot(*seg))
+            if length < 1e-9:
+                continue
+            steps = np.arange(0.0, length, SHAPE_STEP_M) / length
+            points.append(a + steps[:, None] * seg)
+            directions.append(np.repeat((seg / length)[None, :], steps.size, axis=0))
+            owner.append(np.full(steps.size, k, dtype=np.int64))
+    if not points:
+        return np.zeros(0, np.int64)
+    pts, dirs, lane = np.concatenate(points), np.concatenate(directions), np.concatenate(owner)
+    i, j = near_pairs(pts, OVERLAP_M)
+    keep = (line[lane[i]] != line[lane[j]]) & (np.einsum("pk,pk->p", dirs[i], dirs[j]) > SAME_WAY_COS)
+    keep &= np.hypot(*(pts[i] - pts[j]).T) < OVERLAP_M
+    a, b = lane[i[keep]], lane[j[keep]]
+    n = np.int64(len(shapes))
+    return np.unique(np.concatenate([a * n + b, b * n + a]))
