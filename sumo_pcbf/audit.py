@@ -264,7 +264,8 @@ class SafetyAudit:
         dist = np.sqrt(np.einsum("pk,pk->p", dx, dx))
         r = pair_radius(self.r_safe, s.length[i], s.length[j])
         h = dist * dist - r * r
-        both = s.controlled[i] & s.controlled[j]
+        # Figures over pairs within the audit's own reach, whatever reach the candidates had.
+        both = s.controlled[i] & s.controlled[j] & (dist < self.reach(s.length))
         if np.any(both):
             f.min_pair_distance_m = min(f.min_pair_distance_m, float(dist[both].min()))
             f.min_pair_h_m2 = min(f.min_pair_h_m2, float(h[both].min()))

@@ -70,7 +70,9 @@ LC_MODE_BLOCKED = 0
 SPEED_MODE_TAKEOVER = 32  # no SUMO clamps: the commanded acceleration is realised exactly
 SPEED_MODE_YIELD = 9  # safe speed + right of way: SUMO may slow the command down, never speed it up
 LANE_END_MARGIN_M = 1.0  # [m] stop this far before the end of a lane that must be left
-STOP_LINE_MARGIN_M = 0.5  # [m] stop this far before a closed link
+STOP_LINE_MARGIN_M = 0.5  # [m] stop this far before a red signal
+CLEAR_M = 3.0  # [m] room beyond a junction, besides its own length, a vehicle needs to enter it
+CRAWL_MPS = 2.0  # [m/s] a leader slower than this beyond a junction may not clear it in time
 COURTESY_M = 100.0  # [m] a merger this close to its lane's end is let in by the controlled follower
 NEAR_REACH_R_SAFE = 3.0
 """Vehicles ahead whose bodies overlap the ego's path within this many ``R_safe`` are conflict pairs
@@ -265,7 +267,12 @@ def with_near_leaders(pairs: ConflictPairs, snap: Any, i: IntArray, j: IntArray)
     ego = np.concatenate([i, j])
     other = np.concatenate([j, i])
     along = np.einsum("pk,pk->p", snap.front[other] - snap.front[ego], snap.heading[ego])
-    new = snap.controlled[ego] & (along > 0)
+    # Who is ahead is decided along the pair's mean heading, so that of two vehicles side by side
+    # on converging lanes exactly one yields (each one's own heading could call the other ahead).
+    mean = snap.heading[ego] + snap.heading[other]
+    ahead_mean = np.einsum("pk,pk->p", snap.centre[other] - snap.centre[ego], mean)
+    ahead_mean = np.where(ahead_mean == 0, (other > ego).astype(float), ahead_mean)
+    new = snap.controlled[ego] & (ahead_mean > 0) & (along > 0)
     if not np.any(new):
         return pairs
     ego, other, along = ego[new], other[new], along[new]
@@ -531,6 +538,10 @@ class PcbfController:
             key = snap.lane[i].astype(np.int64) * self.table.n_lanes + snap.lane[j]
             at = np.minimum(np.searchsorted(overlap, key), overlap.size - 1)
             near = now | ((overlap[at] == key) & (snap.lane[i] >= 0) & (snap.lane[j] >= 0))
+        # In a yield zone SUMO's junction model orders the approaches (speed mode 9): a second,
+        # geometric order between them could wait for a vehicle that waits for us.
+        yielding = self._yielding(snap)
+        near &= ~(yielding[i] | yielding[j])
         return with_near_leaders(pairs, snap, i[near], j[near])
 
     # -- styles ------------------------------------------------------------------------------
@@ -575,17 +586,23 @@ class PcbfController:
             self.dt,
         )
 
-    def _stop_points(self, snap, lc_open: BoolArray) -> FloatArray:
+    def _stop_points(self, snap, pairs: ConflictPairs) -> FloatArray:
         """Distance [m] to the nearest point each vehicle must stop before (inf: none).
 
-        A red signal or a closed link always; a yellow one when the vehicle can still stop at its
-        hardest braking (otherwise it goes: stopping would not make it any safer); the end of a
-        lane the route must leave while the change is not done.
+        A red signal always; a yellow one when the vehicle can still stop at its hardest braking
+        (otherwise it goes: stopping would not make it any safer); a green one when the vehicle
+        could not clear the junction behind it (its leader stands, or crawls, less than its own
+        length plus :data:`CLEAR_M` beyond the stop line); the end of a lane the route must leave
+        while the change is not done.
         """
         route = snap.route
+        self._lane_end_stop = np.zeros(len(snap.ids), dtype=bool)
         if route is None:
             return np.full(len(snap.ids), np.inf)
-        stop = route.stop_m - STOP_LINE_MARGIN_M
+        stop = route.stop_m.copy()
+        blocked = self._junction_blocked(snap, pairs, route.signal_m)
+        stop[blocked] = np.minimum(stop[blocked], route.signal_m[blocked])
+        stop -= STOP_LINE_MARGIN_M
         yellow = route.stop_yellow & np.isfinite(stop)
         if np.any(yellow):
             k = np.flatnonzero(yellow)
@@ -593,9 +610,25 @@ class PcbfController:
             go = ~can_stop(snap.speed[k], stop[k], decel, self.dt, self.ballistic)
             stop[k[go]] = np.inf
         lane_end = route.lane_end_m - LANE_END_MARGIN_M
-        return np.where(np.isfinite(route.lane_end_m), np.minimum(stop, lane_end), stop)
+        self._lane_end_stop = np.isfinite(lane_end) & (lane_end < stop)
+        return np.where(self._lane_end_stop, lane_end, stop)
 
-    def _rows(self, snap, pairs, geo, alpha, lc_open, partner_alpha, stop_m):
+    def _junction_blocked(self, snap, pairs: ConflictPairs, signal_m: FloatArray) -> BoolArray:
+        """Vehicles before a signal whose leader stands (below :data:`CRAWL_MPS`) less than their
+        own length plus :data:`CLEAR_M` beyond the stop line: entering would block the junction."""
+        n = len(snap.ids)
+        near = np.isfinite(signal_m)
+        if not np.any(near):
+            return np.zeros(n, dtype=bool)
+        lead = np.flatnonzero((pairs.kind == PairKind.LEADER) & (pairs.gap_m > 0) & near[pairs.ego])
+        e, o = pairs.ego[lead], pairs.other[lead]
+        room = pairs.gap_m[lead] - snap.length[o] - signal_m[e]  # free road beyond the line [m]
+        jam = (room >= 0) & (room < snap.length[e] + CLEAR_M) & (snap.speed[o] < CRAWL_MPS)
+        blocked = np.zeros(n, dtype=bool)
+        blocked[e[jam]] = True
+        return blocked
+
+    def _rows(self, snap, pairs, geo, alpha, lc_open, partner_alpha, stop_m, yielding):
         """Every row ``c a <= d`` of the controlled vehicles, as (vehicle, c, d) arrays."""
         controlled = snap.controlled
         n = len(snap.ids)
@@ -609,6 +642,9 @@ class PcbfController:
         rows_mask = (
             ego_ctrl & (pairs.kind != PairKind.FOLLOWER) & (~is_lc | (lc_open[pairs.ego] & (pairs.gap_m > 0)))
         )
+        # In a yield zone the merge order is SUMO's right of way, not the P-CBF negotiation (the
+        # two could disagree and each side wait for the other).
+        rows_mask &= ~((pairs.kind == PairKind.MERGE) & yielding[pairs.ego])
         ri = np.flatnonzero(rows_mask)
         local = np.full(n, -1, dtype=np.intp)
         ci = np.flatnonzero(controlled)
@@ -647,18 +683,23 @@ class PcbfController:
         return np.concatenate(row_veh), np.concatenate(row_c), np.concatenate(row_d)
 
     # -- nominal -----------------------------------------------------------------------------
-    def _nominal(self, snap, pairs: ConflictPairs, pending: BoolArray, stop_m: FloatArray) -> FloatArray:
+    def _nominal(
+        self, snap, pairs: ConflictPairs, pending: BoolArray, stop_m: FloatArray, yielding
+    ) -> FloatArray:
         """Cruise to ``v_des``, and keep a time gap to the vehicle or stop point ahead (ACC-style):
 
             a_cruise = clip(k (v_des - v), -b_comf, a_comf)
             a_follow = k_s (s - s0 - T v) + k_v (v_lead - v),    s = bumper gap [m]
             s0 >= r_ij + margin - (L_i + L_j) / 2    (standing still inside the safe set)
+            s0 += max(0, v^2 / (2 b_i) - v_lead^2 / (2 b_lead))  where b_i < b_lead (a truck)
             a_nom    = min(a_cruise, clip(a_follow, a_min, a_comf))
 
         The vehicle ahead is the leader along the route, a merge partner ahead in
         distance-to-merge, and (while a lane change is pending) the target lane's leader, so the
         vehicle falls in behind it and takes the gap instead of waiting at the lane end; a stop
-        point is a standing leader. The barrier is the safety layer; this headway policy is what
+        point is a standing leader, except the end of a lane to leave, before which the vehicle
+        keeps its speed until braking at ``b_comf`` (or more) just stops it there. The barrier is
+        the safety layer; this headway policy is what
         keeps traffic at realistic gaps (the barrier alone would let a vehicle follow at ``R_safe``
         at any speed).
         """
@@ -673,7 +714,8 @@ class PcbfController:
         a_cruise = np.clip(self.nominal_gain * (v_des - speed[ci]), -self.nominal_decel, self.nominal_accel)
         if not self.keep_headway:
             return a_cruise
-        ahead = (pairs.gap_m > 0) & ((pairs.kind == PairKind.LEADER) | (pairs.kind == PairKind.MERGE))
+        merge = (pairs.kind == PairKind.MERGE) & ~yielding[pairs.ego]  # yield zones: SUMO's order
+        ahead = (pairs.gap_m > 0) & ((pairs.kind == PairKind.LEADER) | merge)
         changing = (pairs.kind == PairKind.LANE_CHANGE) & pending[pairs.ego]
         target_leader = changing & (pairs.gap_m > 0)
         # Courtesy: a controlled vehicle lets in the vehicle ahead of it that must change into its
@@ -690,7 +732,7 @@ class PcbfController:
             # Falling in behind the target lane's leader (or letting a merger in) is done gently:
             # braking hard beside the target lane would only lose the speed the merge needs.
             (np.flatnonzero(target_leader), -self.nominal_decel, False),
-            (np.flatnonzero(courtesy), -self.nominal_decel, True),
+            (np.flatnonzero(courtesy), 0.5 * self.a_min, True),
         ):
             if not sel.size:
                 continue
@@ -701,6 +743,14 @@ class PcbfController:
             # Standing still, the barrier wants the centres r + margin apart: never plan closer.
             r = pair_radius(self.r_safe, length[e], length[o])
             s0 = np.maximum(self.standstill_gap, r + self.row_margin - 0.5 * (length[e] + length[o]))
+            # A vehicle that brakes less than its leader (a truck behind a car) keeps the
+            # difference of their braking distances on top: it can stop behind a leader braking
+            # at its vType's decel.
+            b_e, b_o = -reg.a_min[uid[e]], reg.decel[uid[o]]
+            weaker = b_e < b_o
+            s0 = s0 + np.where(
+                weaker, np.maximum(0.0, speed[e] ** 2 / (2 * b_e) - speed[o] ** 2 / (2 * b_o)), 0.0
+            )
             acc = self.follow_gap_gain * (gap - s0 - self.time_gap * speed[e]) + (
                 self.follow_speed_gain * (speed[o] - speed[e])
             )
@@ -712,7 +762,12 @@ class PcbfController:
             acc = self.follow_gap_gain * (gap - self.standstill_gap - self.time_gap * speed[k]) - (
                 self.follow_speed_gain * speed[k]
             )
-            a_follow[k] = np.minimum(a_follow[k], acc)
+            # The end of a lane to leave: keep the speed the merge needs, and brake only when a
+            # comfortable constant deceleration would just stop the vehicle there.
+            end = self._lane_end_stop[k]
+            need = speed[k] ** 2 / (2.0 * np.maximum(gap - self.standstill_gap, 0.1))
+            soft = np.where(need >= self.nominal_decel, -need, np.inf)
+            a_follow[k] = np.minimum(a_follow[k], np.where(end, soft, acc))
         a_follow = np.clip(a_follow[ci], reg.a_min[uid[ci]], self.nominal_accel)
         return np.minimum(a_cruise, a_follow)
 
@@ -734,7 +789,9 @@ class PcbfController:
         against the target lane's leader admit an acceleration of at least ``a_min / 2`` (no hard
         braking needed), and the target lane's follower can keep its own barrier against the ego
         braking at most ``a_min / 2`` of its own: the rear vehicle is responsible, but the change
-        must leave it a comfortable answer. The follower's row is its P-CBF row with the ego as
+        must leave it a comfortable answer. Within :data:`COURTESY_M` of the lane's end both may
+        be asked for their full ``a_min`` (a gap SUMO's drivers would take). The follower's row is
+        its P-CBF row with the ego as
         its leader (projected onto the follower's heading), with the follower's style if it is
         controlled and, for a SUMO driver, the ego's own style as the assumption.
         """
@@ -747,6 +804,9 @@ class PcbfController:
         if not np.any(pending):
             return pending, open_
         reg, uid = self.registry, snap.uid
+        # Share of the hardest braking a change may ask of the ego and of the follower: half, and
+        # all of it once the lane is running out (as SUMO's drivers accept a gap there).
+        share = np.where(route.lane_end_m < COURTESY_M, 1.0, 0.5)
         lc = np.flatnonzero((pairs.kind == PairKind.LANE_CHANGE) & snap.controlled[pairs.ego])
         blocked = np.zeros(n, dtype=bool)
         np.logical_or.at(blocked, pairs.ego[lc[geo.h[lc] < 0]], True)
@@ -757,7 +817,7 @@ class PcbfController:
             with np.errstate(divide="ignore", invalid="ignore"):
                 needed = rows.d / rows.c
             ego = pairs.ego[ahead]
-            hard = brake & (needed < 0.5 * reg.a_min[uid[ego]])
+            hard = brake & (needed < share[ego] * reg.a_min[uid[ego]])
             np.logical_or.at(blocked, ego[hard], True)
         if behind.size:
             ego, fol = pairs.ego[behind], pairs.other[behind]
@@ -778,7 +838,7 @@ class PcbfController:
             with np.errstate(divide="ignore", invalid="ignore"):
                 needed = rows.d / rows.c
             a_min_f = np.where(snap.controlled[fol], reg.a_min[uid[fol]], -reg.decel[uid[fol]])
-            hard = (rows.c > 0) & (needed < 0.5 * a_min_f)
+            hard = (rows.c > 0) & (needed < share[ego] * a_min_f)
             np.logical_or.at(blocked, ego[hard], True)
         open_ = pending & ~blocked
         self.counters["lane_changes_blocked_steps"] += int(np.count_nonzero(pending & ~open_))
@@ -826,23 +886,23 @@ class PcbfController:
             pairs.kind == PairKind.LANE_CHANGE,
         )
         pending, lc_open = self._lane_change_gate(snap, pairs, geo, alpha)
-        stop_m = self._stop_points(snap, lc_open)
-        row_veh, row_c, row_d = self._rows(snap, pairs, geo, alpha, lc_open, partner_alpha, stop_m)
-        result, a_nom, accel = self._filter(snap, pairs, pending, stop_m, row_veh, row_c, row_d)
+        stop_m = self._stop_points(snap, pairs)
         yielding = self._yielding(snap)
+        row_veh, row_c, row_d = self._rows(snap, pairs, geo, alpha, lc_open, partner_alpha, stop_m, yielding)
+        result, a_nom, accel = self._filter(snap, pairs, pending, stop_m, row_veh, row_c, row_d, yielding)
         if accel.size:
             self._actuate(sim, snap, accel, pending, lc_open, yielding)
         unsafe = self._audit(snap)
         self._remember(snap, pairs, alpha)
         return self._record(snap, pairs, geo, alpha, a_nom, accel, result, unsafe, yielding)
 
-    def _filter(self, snap, pairs, pending, stop_m, row_veh, row_c, row_d):
+    def _filter(self, snap, pairs, pending, stop_m, row_veh, row_c, row_d, yielding):
         """Nominal accelerations and one batched filter call for every controlled vehicle."""
         ci = np.flatnonzero(snap.controlled)
         if ci.size == 0:
             return None, np.zeros(0), np.zeros(0)
         reg, uid = self.registry, snap.uid
-        a_nom = self._nominal(snap, pairs, pending, stop_m)
+        a_nom = self._nominal(snap, pairs, pending, stop_m, yielding)
         a_lo, a_hi = reg.a_min[uid[ci]], reg.a_max[uid[ci]]
         # Built directly: every array already has its shape and dtype (build() would check).
         result = self.filter.solve(FilterProblem(a_nom, a_lo, a_hi, row_veh, row_c, row_d))

@@ -12,7 +12,9 @@ time, braking at ``b`` [m/s^2] from the next step on, if
 The Euler form is conservative for SUMO's discrete braking: braking at ``b`` per step from ``u``
 covers ``dt * sum_m max(0, u - m b dt) <= u dt + u^2 / (2 b)`` (the difference is
 ``b dt^2 (M + f^2) / 2 >= 0`` with ``u = (M + f) b dt``); the ballistic form is exact. Solving for
-the largest ``u`` gives one upper-bound row per stop point, ``a <= (u_max - v) / dt``.
+the largest ``u`` gives one upper-bound row per stop point, ``a <= (u_max - v) / dt``. Under the
+ballistic update a vehicle closer than ``v dt / 2`` can only stop within the step (SUMO then stops
+it mid-step, covering ``v^2 / (2 |a|)``): the row is ``a <= -v^2 / (2 d)``.
 """
 
 from __future__ import annotations
@@ -42,7 +44,15 @@ def stop_accel_bound(
 ) -> FloatArray:
     """The row ``a <= (u_max - v) / dt`` [m/s^2] that keeps the stop point reachable (module docstring)."""
     v = np.asarray(speed, dtype=np.float64)
-    return (stop_speed(dist, decel, dt, ballistic, v) - v) / dt
+    bound = (stop_speed(dist, decel, dt, ballistic, v) - v) / dt
+    if ballistic:
+        # Closer than v dt / 2: only stopping within this step (covering v^2 / (2 |a|)) is left.
+        d = np.maximum(np.asarray(dist, dtype=np.float64), 0.0)
+        within = v * dt > 2.0 * d
+        with np.errstate(divide="ignore", invalid="ignore"):
+            mid_step = np.where(d > 0, -(v * v) / (2.0 * d), np.where(v > 0, -np.inf, 0.0))
+        bound = np.where(within, mid_step, bound)
+    return bound
 
 
 def can_stop(speed: ArrayLike, dist: ArrayLike, decel: ArrayLike, dt: float, ballistic: bool = False):

@@ -146,3 +146,21 @@ def test_trajectories_can_be_thinned(tmp_path):
     # Every 10th step of 0.1 s: whole seconds only, about a tenth of the rows.
     np.testing.assert_allclose(every.time_s, np.round(every.time_s), atol=1e-9)
     assert 0.08 * len(full) < len(every) < 0.12 * len(full)
+
+
+def test_both_filter_backends_drive_the_default_scenario_alike():
+    """exact and osqp share one infeasibility policy: the same status at every vehicle-step of the
+    default scenario and accelerations within 1e-6 (so the same vehicles, step by step)."""
+    runs = {}
+    for backend in ("exact", "osqp"):
+        steps = []
+        overrides = [f'control.backend="{backend}"', "simulation.duration_s=120", "output.trajectories=false"]
+        s = run(None, overrides=overrides, on_step=lambda rec, steps=steps: steps.append(rec)).summary
+        runs[backend] = (steps, s)
+    (exact, s_exact), (osqp, s_osqp) = runs["exact"], runs["osqp"]
+    assert len(exact) == len(osqp) == 1200
+    assert s_exact["infeasible_steps"] == s_osqp["infeasible_steps"] > 0  # the policy was exercised
+    for a, b in zip(exact, osqp, strict=True):
+        assert a.ids == b.ids
+        np.testing.assert_array_equal(a.status, b.status)
+        np.testing.assert_allclose(a.a_command, b.a_command, atol=1e-6, equal_nan=True)

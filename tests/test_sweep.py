@@ -342,8 +342,15 @@ def test_a_run_whose_process_crashes_is_recorded_as_failed(tmp_path):
     while not (processes.running and Path(next(iter(processes.running)).args[-1] + ".started").exists()):
         assert time.monotonic() < deadline and thread.is_alive()
         time.sleep(0.02)
-    time.sleep(0.5)  # inside SUMO by now
-    next(iter(processes.running)).send_signal(signal.SIGSEGV)  # what a crash in libsumo does
+    # Inside the simulation loop (not still importing): the runner writes sumo/command.txt just
+    # before SUMO starts. A crash while importing leaves a deeper traceback than the log keeps.
+    proc = next(iter(processes.running))
+    out_dir = Path(json.loads(Path(proc.args[-2]).read_text())["out_dir"])
+    while not (out_dir / "sumo" / "command.txt").exists():
+        assert time.monotonic() < deadline and thread.is_alive()
+        time.sleep(0.02)
+    time.sleep(0.5)
+    proc.send_signal(signal.SIGSEGV)  # what a crash in libsumo does
     thread.join(60)
     assert outcome["status"] == "failed" and outcome["run_id"] == run.run_id
     assert "killed by signal SIGSEGV" in outcome["error"]

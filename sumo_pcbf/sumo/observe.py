@@ -62,6 +62,7 @@ class RouteView:
     lane_end_m: FloatArray  # distance the vehicle can still drive on its lane sequence [m] (inf)
     stop_m: FloatArray  # distance to the first closed link ahead [m] (inf: none)
     stop_yellow: BoolArray  # that link is yellow: stop only if the vehicle still can
+    signal_m: FloatArray  # distance to the first signal ahead, whatever its state [m] (inf: none)
 
 
 @dataclass
@@ -159,6 +160,7 @@ def route_view(
         lane_end_m=np.full(n, np.inf),
         stop_m=np.full(n, np.inf),
         stop_yellow=np.zeros(n, dtype=bool),
+        signal_m=np.full(n, np.inf),
     )
     if ctrl.size == 0:
         return view
@@ -200,21 +202,23 @@ def route_view(
     # Signals ahead that are not green, on lanes that approach one.
     if rules.tls_ids:
         for k in ctrl[rules.approach[lane_c]].tolist():
-            view.stop_m[k], view.stop_yellow[k] = _first_signal_stop(V, ids[k], horizon_m)
+            view.stop_m[k], view.stop_yellow[k], view.signal_m[k] = _first_signal_stop(V, ids[k], horizon_m)
     return view
 
 
-def _first_signal_stop(V, vid: str, horizon_m: float) -> tuple[float, bool]:
-    """Distance [m] to the first signal ahead within the horizon that is not green, and whether it is
-    yellow (inf, False: none)."""
+def _first_signal_stop(V, vid: str, horizon_m: float) -> tuple[float, bool, float]:
+    """Distance [m] to the first signal ahead within the horizon that is not green, whether it is
+    yellow (inf, False: none), and the distance to the first signal whatever its state [m]."""
+    first = np.inf
     for _tls, _link, dist, state in V.getNextTLS(vid):
         if dist > horizon_m:
             break
+        first = min(first, float(dist))
         if state in RED_STATES:
-            return float(dist), False
+            return float(dist), False, first
         if state in YELLOW_STATES:
-            return float(dist), True
-    return np.inf, False
+            return float(dist), True, first
+    return np.inf, False, first
 
 
 def red_light_crossings(
