@@ -229,7 +229,7 @@ class SafetyAudit:
 
     def reach(self, length: FloatArray) -> float:
         """The largest ``r_ij`` of this step's vehicles [m]: candidate pairs must cover it."""
-        return float(pair_radius(self.r_safe, length.max(), length.max())) if length.size else 0.0
+        return self.r_safe + max(0.0, float(length.max()) - REFERENCE_LENGTH_M) if length.size else 0.0
 
     def step(
         self,

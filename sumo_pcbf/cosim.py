@@ -529,15 +529,21 @@ class PcbfController:
         reach = max(NEAR_REACH_R_SAFE * self.r_safe, self.audit.reach(snap.length))
         i, j = near_pairs(snap.centre, reach)
         now = conflict_mask(snap.centre, snap.heading, snap.width, i, j)
-        self._near = (i, j, now)
+        self._near = (i, j, now)  # the audit's candidates
         # Vehicles on lanes that overlap somewhere (a ramp drawn alongside a motorway, the
-        # branches of a diverge) are pairs before their bodies overlap.
+        # branches of a diverge) are pairs before their bodies overlap. Two vehicles on one line
+        # are related by the lane table already (the nearest ahead is the leader).
+        line_i = np.where(snap.lane[i] >= 0, self.table.line[snap.lane[i]], -1)
+        line_j = np.where(snap.lane[j] >= 0, self.table.line[snap.lane[j]], -2)
+        now = now & (line_i != line_j)
         overlap = self.rules.overlapping
         near = now
         if overlap.size:
             key = snap.lane[i].astype(np.int64) * self.table.n_lanes + snap.lane[j]
             at = np.minimum(np.searchsorted(overlap, key), overlap.size - 1)
             near = now | ((overlap[at] == key) & (snap.lane[i] >= 0) & (snap.lane[j] >= 0))
+        if not np.any(near):
+            return pairs
         # In a yield zone SUMO's junction model orders the approaches (speed mode 9): a second,
         # geometric order between them could wait for a vehicle that waits for us.
         yielding = self._yielding(snap)
