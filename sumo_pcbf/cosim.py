@@ -258,7 +258,7 @@ def _sorted_pairs(ego, other, kind, gap) -> ConflictPairs:
 def with_near_leaders(pairs: ConflictPairs, snap: Any, i: IntArray, j: IntArray) -> ConflictPairs:
     """Add a LEADER pair for every vehicle ahead of a controlled ego, among the pairs ``(i, j)``
     whose bodies overlap laterally (:func:`sumo_pcbf.audit.conflict_mask`) or whose lanes do
-    somewhere (:class:`~sumo_pcbf.sumo.roadrules.RoadRules`), and that is not yet a pair of that
+    somewhere (:class:`~sumo_pcbf.sumo.roadrules.RoadRules`), and that is not yet a LEADER of that
     ego: what the lane graph cannot relate (the two branches just after a diverge, a ramp drawn
     alongside a motorway) the filter still sees. ``gap_m`` is the front-to-front distance along
     the ego's heading [m]."""
@@ -277,7 +277,9 @@ def with_near_leaders(pairs: ConflictPairs, snap: Any, i: IntArray, j: IntArray)
         return pairs
     ego, other, along = ego[new], other[new], along[new]
     n = len(snap.ids)
-    known = np.unique(pairs.ego.astype(np.int64) * n + pairs.other)
+    # Only a LEADER pair makes one redundant: a MERGE pair's row may be off (yield zones).
+    lead = pairs.kind == PairKind.LEADER
+    known = np.unique(pairs.ego[lead].astype(np.int64) * n + pairs.other[lead])
     fresh = ~np.isin(ego.astype(np.int64) * n + other, known)
     if not np.any(fresh):
         return pairs
@@ -536,19 +538,21 @@ class PcbfController:
         line_i = np.where(snap.lane[i] >= 0, self.table.line[snap.lane[i]], -1)
         line_j = np.where(snap.lane[j] >= 0, self.table.line[snap.lane[j]], -2)
         now = now & (line_i != line_j)
+        i, j = i[now], j[now]
         overlap = self.rules.overlapping
-        near = now
         if overlap.size:
-            key = snap.lane[i].astype(np.int64) * self.table.n_lanes + snap.lane[j]
+            # Overlapping lanes are searched as far as the horizon, like the lane table's pairs:
+            # a vehicle must see the one it will touch early enough to slow down.
+            on = np.flatnonzero((snap.lane >= 0) & self.rules.has_overlap[np.maximum(snap.lane, 0)])
+            a, b = near_pairs(snap.centre[on], self.horizon)
+            a, b = on[a], on[b]
+            key = snap.lane[a].astype(np.int64) * self.table.n_lanes + snap.lane[b]
             at = np.minimum(np.searchsorted(overlap, key), overlap.size - 1)
-            near = now | ((overlap[at] == key) & (snap.lane[i] >= 0) & (snap.lane[j] >= 0))
-        if not np.any(near):
+            hit = overlap[at] == key
+            i, j = np.concatenate([i, a[hit]]), np.concatenate([j, b[hit]])
+        if not i.size:
             return pairs
-        # In a yield zone SUMO's junction model orders the approaches (speed mode 9): a second,
-        # geometric order between them could wait for a vehicle that waits for us.
-        yielding = self._yielding(snap)
-        near &= ~(yielding[i] | yielding[j])
-        return with_near_leaders(pairs, snap, i[near], j[near])
+        return with_near_leaders(pairs, snap, i, j)
 
     # -- styles ------------------------------------------------------------------------------
     def _styles(self, snap, pairs: ConflictPairs):

@@ -62,6 +62,13 @@ class RoadRules:
     overlapping: NDArray[np.int64] = field(default_factory=lambda: np.zeros(0, np.int64))
 
     @property
+    def has_overlap(self) -> BoolArray:
+        """(L,) lanes that overlap some lane of another line."""
+        out = np.zeros(self.lane_key.size, dtype=bool)
+        out[(self.overlapping // max(self.lane_key.size, 1)).astype(np.intp)] = True
+        return out
+
+    @property
     def has_tls_lane(self) -> BoolArray:
         out = np.zeros(self.lane_key.size, dtype=bool)
         out[self.tls_from] = True
