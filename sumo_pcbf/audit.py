@@ -228,8 +228,14 @@ class SafetyAudit:
         self._cap = cap
 
     def reach(self, length: FloatArray) -> float:
-        """The largest ``r_ij`` of this step's vehicles [m]: candidate pairs must cover it."""
-        return self.r_safe + max(0.0, float(length.max()) - REFERENCE_LENGTH_M) if length.size else 0.0
+        """Twice the largest ``r_ij`` of this step's vehicles [m]: candidate pairs must cover it.
+
+        Unsafe pairs lie within ``r_ij``; the distance figures (``min_pair_distance_m``) and
+        ``controlled_pair_steps`` are taken over the pairs in conflict within this reach.
+        """
+        if not length.size:
+            return 0.0
+        return 2.0 * (self.r_safe + max(0.0, float(length.max()) - REFERENCE_LENGTH_M))
 
     def step(
         self,

@@ -171,8 +171,9 @@ def near_scene():
 
 def test_near_leaders_added_for_controlled_egos_only():
     """Ego 0 gains 2 (40 m, front to front: the truck's length does not enter) and 4 (30 m); ego 3
-    gains 1 (35 m) and 2 (55 m); its pair with 0 exists (as MERGE), the one of 0 with 1 as LEADER;
-    SUMO-driven vehicles get no pairs; nobody gets a leader behind it."""
+    gains 1 (35 m), 2 (55 m) and 0 (15 m) as LEADER beside its MERGE pair with 0 (only a LEADER
+    pair makes a near leader redundant: a MERGE pair's row is off in a yield zone); the pair of 0
+    with 1 is a LEADER already; SUMO-driven vehicles get no pairs; nobody gets a leader behind it."""
     snap, pairs, i, j = near_scene()
     out = with_near_leaders(pairs, snap, i, j)
     assert_ordered(out)
@@ -181,6 +182,7 @@ def test_near_leaders_added_for_controlled_egos_only():
         (0, 2, LEADER, 40.0),
         (0, 4, LEADER, 30.0),
         (0, 3, FOLLOWER, -15.0),
+        (3, 0, LEADER, 15.0),
         (3, 1, LEADER, 35.0),
         (3, 2, LEADER, 55.0),
         (3, 0, MERGE, 15.0),
@@ -233,13 +235,13 @@ def near_cases(draw):
 def test_near_leaders_property(case):
     """One lane (every candidate pair shares the path): each candidate pair in either order whose
     ego is controlled, whose other is ahead (front to front along the ego's heading > 0) and which is
-    no pair of that ego yet (of any kind) is added as LEADER with that gap; all else is kept."""
+    no LEADER of that ego yet is added as LEADER with that gap; all else is kept."""
     x, controlled, cand, rows = case
     snap = snapshot([(v, 0.0) for v in x], controlled)
     i = np.array([a for a, _ in cand], dtype=np.intp)
     j = np.array([b for _, b in cand], dtype=np.intp)
     out = with_near_leaders(table(rows), snap, i, j)
-    known = {(e, o) for e, o, _, _ in rows}
+    known = {(e, o) for e, o, kind, _ in rows if kind == LEADER}
     expected = list(rows)
     for a, b in cand:
         for e, o in ((a, b), (b, a)):
