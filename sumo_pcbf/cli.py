@@ -2,12 +2,14 @@
 
 Exit codes: 0 success; 1 the simulation (or the sweep machinery) failed (outputs written so far stay
 on disk); 2 a bad scenario, sweep file or arguments (one line on stderr, no traceback); 3 a finished run
-missed a ``--require``; 130 interrupted.
+missed a ``--require``; 130 / 143 a run stopped by SIGINT / SIGTERM (its outputs completed, ``"status":
+"interrupted"``) or an interrupted sweep.
 """
 
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -124,13 +126,16 @@ def _run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario, args.set, sumocfg=args.sumocfg)
     out = Path(args.out) if args.out else Path("runs") / scenario.name
     try:
-        result = run(scenario, out_dir=out, seed=args.seed, gui=args.gui)
+        result = run(scenario, out_dir=out, seed=args.seed, gui=args.gui, handle_signals=True)
     except SimulationError as exc:
         _error(f"{exc} (outputs so far in {out})")
         return EXIT_FAILED
     summary = result.summary
     print("\n".join(_summary_lines(summary)))
     print(f"  outputs in {out}")
+    if summary["status"] == "interrupted":
+        _error(f"interrupted by {summary['signal']}: the figures so far are in {out / 'summary.json'}")
+        return 128 + int(getattr(signal, summary["signal"]))
     if not requirements:
         return EXIT_OK
     outcomes = check_requirements(requirements, summary)

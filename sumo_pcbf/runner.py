@@ -15,8 +15,11 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
+import signal
 import sys
 import tempfile
+import threading
 import time
 import xml.etree.ElementTree as ET
 from collections.abc import Callable, Sequence
@@ -91,7 +94,9 @@ SUMMARY_NUMBERS = (
 )
 """Numeric figures of ``summary.json`` (what ``--require`` may name)."""
 
-FLUSH_ROWS = 200_000  # trajectory rows per parquet row group
+FLUSH_ROWS = 200_000  # trajectory rows per part file at most
+FLUSH_EVERY_S = 2.0  # [s] of wall time between flushes at most: a killed run loses at most this
+STOP_SIGNALS = ("SIGINT", "SIGTERM")
 
 
 @dataclass
@@ -105,15 +110,23 @@ class RunResult:
 
 
 class _TrajectoryWriter:
-    """Collects trajectory rows and writes them to parquet in row groups as the run goes."""
+    """Collects trajectory rows and writes them as the run goes.
+
+    Every flush (each :data:`FLUSH_ROWS` rows, or :data:`FLUSH_EVERY_S` of wall time) writes one
+    complete Parquet file ``trajectories.parts/part-NNNNN.parquet``, so what was flushed stays
+    readable whatever happens to the process (``pandas.read_parquet(".../trajectories.parts")``).
+    A run that ends (finished, failed or interrupted) joins the parts into ``trajectories.parquet``.
+    """
 
     def __init__(self, path: Path | None, keep: bool) -> None:
         self.path = path
+        self.parts = None if path is None else path.with_name("trajectories.parts")
         self.keep = keep
         self.chunks: list[dict[str, Any]] = []
         self.rows = 0
         self.frames: list[pd.DataFrame] = []
-        self.writer = None
+        self.written: list[Path] = []
+        self.last_flush = time.perf_counter()
 
     def add(self, rec: StepRecord, lane_ids: np.ndarray, lane_edge: np.ndarray) -> None:
         if not self.keep:
@@ -138,30 +151,34 @@ class _TrajectoryWriter:
             }
         )
         self.rows += n
-        if self.rows >= FLUSH_ROWS:
+        if self.rows >= FLUSH_ROWS or time.perf_counter() - self.last_flush > FLUSH_EVERY_S:
             self.flush()
 
     def flush(self) -> None:
+        self.last_flush = time.perf_counter()
         if not self.chunks:
             return
         frame = pd.DataFrame({k: np.concatenate([c[k] for c in self.chunks]) for k in self.chunks[0]})
         frame["status"] = frame["status"].astype(np.int8)
         self.chunks, self.rows = [], 0
         self.frames.append(frame)
-        if self.path is not None:
-            import pyarrow as pa
-            import pyarrow.parquet as pq
-
-            table = pa.Table.from_pandas(frame, preserve_index=False)
-            if self.writer is None:
-                self.writer = pq.ParquetWriter(self.path, table.schema)
-            self.writer.write_table(table)
+        if self.parts is not None:
+            self.parts.mkdir(exist_ok=True)
+            part = self.parts / f"part-{len(self.written):05d}.parquet"
+            frame.to_parquet(part, index=False)
+            self.written.append(part)
 
     def close(self) -> pd.DataFrame | None:
         self.flush()
-        if self.writer is not None:
-            self.writer.close()
-            self.writer = None
+        if self.path is not None and self.written:
+            import pyarrow.parquet as pq
+
+            with pq.ParquetWriter(self.path, pq.read_schema(self.written[0])) as writer:
+                for part in self.written:
+                    writer.write_table(pq.read_table(part))
+            for part in self.written:
+                part.unlink()
+            self.parts.rmdir()
         if not self.keep:
             return None
         return pd.concat(self.frames, ignore_index=True) if self.frames else pd.DataFrame()
@@ -264,6 +281,30 @@ def _sumo_inputs(scenario: Scenario, table, sumo_dir: Path) -> _Inputs:
     return _Inputs(route_files, additional, outputs, detector_output, ballistic)
 
 
+def _write_json(path: Path, data: dict[str, Any]) -> None:
+    """Write ``data`` to ``path`` atomically (a reader never sees half a file)."""
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(data, indent=2, default=str) + "\n")
+    os.replace(tmp, path)
+
+
+def _catch_stop_signals(stop: list[str]) -> dict[int, Any]:
+    """SIGINT / SIGTERM append their name to ``stop`` instead of killing the run (main thread
+    only: Python delivers signals there); returns the previous handlers."""
+    if threading.current_thread() is not threading.main_thread():
+        return {}
+
+    def handler(signum, _frame):
+        stop.append(signal.Signals(signum).name)
+
+    return {getattr(signal, name): signal.signal(getattr(signal, name), handler) for name in STOP_SIGNALS}
+
+
+def _restore_signals(previous: dict[int, Any]) -> None:
+    for signum, handler in previous.items():
+        signal.signal(signum, handler)
+
+
 def _json_number(x: float) -> float | None:
     return None if x is None or not np.isfinite(x) else float(x)
 
@@ -277,8 +318,14 @@ def run(
     progress: bool | None = None,
     on_step: Callable[[StepRecord], None] | None = None,
     on_sim_step: Callable[[Any, int], None] | None = None,
+    handle_signals: bool = False,
 ) -> RunResult:
     """Run a scenario and return its summary and tables (see the module docstring).
+
+    With ``handle_signals`` (the command line sets it), SIGINT and SIGTERM stop the run at the end
+    of the current step: the outputs are completed and ``summary.json`` says
+    ``"status": "interrupted"`` and which ``"signal"``. ``summary.json`` says ``"running"`` from the
+    start, so a killed run is told from a finished one.
 
     ``on_step`` receives every :class:`~sumo_pcbf.cosim.StepRecord`; ``on_sim_step(sim, k)`` is called
     with the SUMO API module after the controller wrote step ``k`` and before SUMO advances (tests use
@@ -304,7 +351,11 @@ def run(
         base = Path(tmp.name)
     else:
         base = Path(out_dir)
-        base.mkdir(parents=True, exist_ok=True)
+        try:
+            base.mkdir(parents=True, exist_ok=True)
+            _write_json(base / "summary.json", {"status": "running", "scenario": scenario.name, "seed": seed})
+        except OSError as exc:
+            raise SimulationError(f"cannot write to {out_dir}: {exc.strerror or exc}") from exc
     sumo_dir = base / "sumo"
     sumo_dir.mkdir(exist_ok=True)
 
@@ -345,12 +396,18 @@ def run(
     inserted = arrived = teleports = 0
     status, error = "ok", None
     show = sys.stderr.isatty() if progress is None else progress
+    stop: list[str] = []  # the signal that asked the run to stop, once one did
+    write_error: OSError | None = None
+    restore = _catch_stop_signals(stop) if handle_signals else {}
     try:
         sim = session.start()
         from tqdm import tqdm
 
         bar = tqdm(total=n_steps, disable=not show, unit="step", desc=scenario.name, leave=False)
         for k in range(n_steps):
+            if stop:
+                status = "interrupted"
+                break
             rec = controller.step(sim)
             digest.update(np.float64(rec.time_s).tobytes())
             digest.update("\x1f".join(rec.ids).encode())
@@ -381,6 +438,7 @@ def run(
             f"simulation failed at t = {controller.step_index * sim_cfg.step_length_s:.1f} s: {exc}"
         ) from exc
     finally:
+        _restore_signals(restore)
         session.close()
         trajectories = traj.close()
         estimates = pd.DataFrame(controller.estimates_table())
@@ -446,12 +504,18 @@ def run(
             "wall_time_s": time.perf_counter() - wall0,
             "trajectory_sha256": digest.hexdigest(),
             "error": error,
+            "signal": stop[0] if stop else None,
             "scenario_config": scenario_to_dict(scenario),
         }
         if out_dir is not None:
-            (base / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
+            try:
+                _write_json(base / "summary.json", summary)
+            except OSError as exc:  # a full disk: say so below, unless the run failed already
+                write_error = exc
         if tmp is not None:
             tmp.cleanup()
+    if write_error is not None:
+        raise SimulationError(f"cannot write {base / 'summary.json'}: {write_error.strerror or write_error}")
     return RunResult(
         summary=summary,
         trajectories=trajectories,

@@ -1,0 +1,84 @@
+"""A run stopped from outside keeps what it did: SIGINT / SIGTERM finish the step and the outputs,
+kill -9 leaves ``summary.json`` at ``"running"`` and the trajectory parts flushed so far readable."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+pytestmark = pytest.mark.sumo
+
+CLI = Path(sys.executable).with_name("sumo-pcbf")
+
+
+def _start(out: Path) -> subprocess.Popen:
+    """A long run (1 h simulated) of the default scenario through the command line."""
+    args = [str(CLI), "run", "--out", str(out), "--set", "simulation.duration_s=3600"]
+    return subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _wait_until_running(proc: subprocess.Popen, out: Path, timeout_s: float = 60.0) -> None:
+    """Until the run is inside its loop (it flushed a first trajectory part), then 3 s more."""
+    deadline = time.monotonic() + timeout_s
+    while not list((out / "trajectories.parts").glob("part-*.parquet")):
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() < deadline
+        time.sleep(0.1)
+    time.sleep(3.0)
+
+
+@pytest.mark.parametrize(("sig", "code"), [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_sigint_and_sigterm_stop_the_run_and_keep_its_outputs(tmp_path, sig, code):
+    out = tmp_path / "run"
+    proc = _start(out)
+    _wait_until_running(proc, out)
+    proc.send_signal(sig)
+    stdout, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == code, stderr
+    assert "Traceback" not in stderr and len(stderr.strip().splitlines()) == 1
+    assert "interrupted by " + signal.Signals(sig).name in stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "interrupted" and summary["signal"] == signal.Signals(sig).name
+    assert summary["vehicle_steps"] > 0 and summary["collisions"] == 0
+    traj = pd.read_parquet(out / "trajectories.parquet")
+    assert len(traj) > 0 and traj.time_s.max() < 3600
+    assert not (out / "trajectories.parts").exists()  # joined into one file
+    assert (out / "estimates.parquet").exists()
+
+
+def test_sigkill_leaves_running_status_and_readable_parts(tmp_path):
+    out = tmp_path / "run"
+    proc = _start(out)
+    _wait_until_running(proc, out)
+    proc.send_signal(signal.SIGKILL)
+    proc.communicate(timeout=60)
+    assert json.loads((out / "summary.json").read_text())["status"] == "running"
+    parts = pd.read_parquet(out / "trajectories.parts")
+    assert len(parts) > 0 and {"time_s", "id", "speed_mps"} <= set(parts.columns)
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root can write into a read-only folder")
+def test_unwritable_out_exits_1_with_one_line(tmp_path):
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    locked.chmod(0o500)
+    proc = subprocess.run([str(CLI), "run", "--out", str(locked / "run")], capture_output=True, text=True)
+    assert proc.returncode == 1
+    assert "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_out_that_is_a_file_exits_1_with_one_line(tmp_path):
+    blocker = tmp_path / "blocker"
+    blocker.write_text("not a folder")
+    proc = subprocess.run([str(CLI), "run", "--out", str(blocker / "run")], capture_output=True, text=True)
+    assert proc.returncode == 1, proc.stderr
+    assert "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+    assert "cannot write" in proc.stderr
