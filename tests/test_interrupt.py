@@ -41,7 +41,7 @@ def test_sigint_and_sigterm_stop_the_run_and_keep_its_outputs(tmp_path, sig, cod
     proc = _start(out)
     _wait_until_running(proc, out)
     proc.send_signal(sig)
-    stdout, stderr = proc.communicate(timeout=60)
+    _stdout, stderr = proc.communicate(timeout=60)
     assert proc.returncode == code, stderr
     assert "Traceback" not in stderr and len(stderr.strip().splitlines()) == 1
     assert "interrupted by " + signal.Signals(sig).name in stderr
