@@ -161,6 +161,8 @@ class _TrajectoryWriter:
         frame = pd.DataFrame({k: np.concatenate([c[k] for c in self.chunks]) for k in self.chunks[0]})
         frame["status"] = frame["status"].astype(np.int8)
         self.chunks, self.rows = [], 0
+        if frame.empty:  # steps without vehicles: no part (its empty text columns have no type)
+            return
         self.frames.append(frame)
         if self.parts is not None:
             self.parts.mkdir(exist_ok=True)
