@@ -219,8 +219,10 @@ class _Recorder:
         from .. import cosim
         from ..pcbf import kappa
 
-        # The controller's rows may use a slightly larger radius than the safety figures.
-        margin = float(getattr(cosim, "ROW_MARGIN_M", 0.0))
+        # The controller's rows use a slightly larger radius than the safety figures (the paper's
+        # scenarios run SUMO's default Euler update).
+        a_min = self.a_min if math.isfinite(self.a_min) else -4.5
+        margin = cosim.row_margin(a_min, self.dt, ballistic=False)
         index = {vid: k for k, vid in enumerate(rec.ids)}
         for i, j, alphas in self.watch:
             key, bound = f"{i}-{j}", False
