@@ -1654,6 +1654,9 @@ def load_scenario(
     Raises :class:`ScenarioError` for every problem with the file, the overrides or the
     configuration (then it names the ``.sumocfg`` file and the SUMO option).
     """
+    # A user's own configuration with the default control settings is named after the
+    # configuration (outputs go to runs/<its name> by default), unless the name is set.
+    named_by_config = path is None and sumocfg is not None
     if path is None:
         try:
             path = default_scenario_path()
@@ -1673,7 +1676,15 @@ def load_scenario(
         raise ScenarioError(file, None, f"not UTF-8 text: {error}") from None
     except OSError as error:
         raise ScenarioError(file, None, f"cannot read: {error.strerror or error}") from None
+    if named_by_config and not any(_names_key(o, "name") for o in overrides):
+        data = {**data, "name": Path(sumocfg).name.removesuffix(".sumocfg")}
     return _scenario(data, file, overrides, sumocfg, config_wins=True)
+
+
+def _names_key(override: str | tuple[str, object], key: str) -> bool:
+    """Whether an override (``"key=VALUE"`` or ``(key, value)``) sets ``key``."""
+    name = override[0] if isinstance(override, tuple) else override.split("=", 1)[0]
+    return name.strip() == key
 
 
 def _plain(value: object) -> Any:

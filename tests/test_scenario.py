@@ -1400,3 +1400,11 @@ def test_step_lengths_from_0_05_to_0_5_are_accepted(tmp_path: Path) -> None:
     path = _write(tmp_path, _adapted_text())
     for step in (0.05, 0.1, 0.2, 0.25, 0.5):
         assert load_scenario(path, [f"simulation.step_length_s={step}"]).simulation.step_length_s == step
+
+
+def test_a_users_configuration_with_the_default_settings_is_named_after_it():
+    """Outputs of `sumo-pcbf run --sumocfg X.sumocfg` go to runs/X, not runs/onramp."""
+    cfg = NETWORKS_DIR / "real" / "i24_nashville" / "i24_nashville.sumocfg"
+    assert load_scenario(None, sumocfg=cfg).name == "i24_nashville"
+    assert load_scenario(None, ['name="mine"'], sumocfg=cfg).name == "mine"
+    assert load_scenario(SCENARIOS_DIR / "onramp.toml", sumocfg=cfg).name == "onramp"
