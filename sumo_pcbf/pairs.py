@@ -29,10 +29,12 @@ index, so every result is deterministic. With ``h`` = ``horizon_m``, only pairs 
 - ``MERGE`` for lines ``a`` and ``b`` that feed the same line: ego ``i`` on ``a`` with ``delta_i <= h`` and,
   among the vehicles ``j`` on ``b`` with ``delta_j <= h``, the nearest one ahead and the nearest one behind
   in the order of ``(-delta, index)``; ``gap = delta_i - delta_j``. Symmetric between the two lines.
-- ``LANE_CHANGE`` for ego ``i`` on a lane ``l`` that must be left (``t = change_target[l] >= 0``): the
-  ego is projected onto the target lane's line at ``s~ = s0[t] + p_i`` (same lane position) and gets
-  the nearest vehicle ahead and behind on that line, ``gap = s_j - s~``; for a vehicle on ``t`` itself
-  this is the difference of lane positions. Only the vehicle that must change lane gets these pairs.
+- ``LANE_CHANGE`` for ego ``i`` that must change to lane ``t`` (the per-vehicle ``change_target`` of
+  :func:`conflict_pairs`, e.g. the lane change its route needs; by default the table's
+  ``change_target[l]`` of its lane ``l``): the ego is projected onto the target lane's line at
+  ``s~ = s0[t] + p_i`` (same lane position) and gets the nearest vehicle ahead and behind on that
+  line, ``gap = s_j - s~``; for a vehicle on ``t`` itself this is the difference of lane positions.
+  Only the vehicle that must change lane gets these pairs.
 
 Algorithm
 ---------
@@ -61,13 +63,14 @@ All gaps are differences of truncated keys, so each gap's sign agrees with the o
   order without sorting the pairs. (Only where a line converges with several partner lines are the
   pairs sorted at the end.)
 
-Limitations: a leader is searched one feed level ahead (and a follower one level behind): enough when
-lines are longer than ``horizon_m``, true for the shipped networks (the shortest line is ~300 m long).
-At a diverge (a line feeding several lines) the downstream line is ambiguous, so the leader search
-stops at the line's end, while the first vehicle on each branch still gets the last vehicle before
-the diverge as its FOLLOWER (the one place where LEADER/FOLLOWER are not mutual). The lanepos of a vehicle
-is expected within ``[0, length]`` of its lane (SUMO guarantees it); the key tolerates excursions of
-up to ``KEY_MARGIN_M / 2`` beyond a line's ends (a key below 0 is refused).
+Limitations: a leader is searched one feed level ahead (and a follower one level behind), and at a
+diverge (a line feeding several lines) the downstream line is ambiguous, so the leader search stops
+at the line's end, while the first vehicle on each branch still gets the last vehicle before the
+diverge as its FOLLOWER (the one place where LEADER/FOLLOWER are not mutual). The controller covers
+both with SUMO's route-following leader where a line ends within the horizon and feeds other lines
+(:func:`sumo_pcbf.cosim.with_route_leaders`). The lanepos of a vehicle is expected within
+``[0, length]`` of its lane (SUMO guarantees it); the key tolerates excursions of up to
+``KEY_MARGIN_M / 2`` beyond a line's ends (a key below 0 is refused).
 """
 
 from __future__ import annotations
