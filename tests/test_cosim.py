@@ -164,3 +164,28 @@ def test_both_filter_backends_drive_the_default_scenario_alike():
         assert a.ids == b.ids
         np.testing.assert_array_equal(a.status, b.status)
         np.testing.assert_allclose(a.a_command, b.a_command, atol=1e-6, equal_nan=True)
+
+
+def test_step_listener_on_a_users_sumocfg_follows_its_ballistic_update():
+    """The README's TraCI example: a user's .sumocfg (0.4 s, ballistic) with the listener."""
+    import sumolib
+    import traci
+
+    from sumo_pcbf.scenario import load_scenario
+    from sumo_pcbf.sumo.listener import PcbfStepListener
+
+    config = "networks/real/i24_nashville/i24_nashville.sumocfg"
+    traci.start([sumolib.checkBinary("sumo"), "-c", config, "--end", "60", "--no-step-log", "true"])
+    try:
+        inv = LoopInvariants(dt=0.4)
+        listener = PcbfStepListener(load_scenario(None, sumocfg=config), on_step=inv)
+        traci.addStepListener(listener)
+        collisions = 0
+        while traci.simulation.getMinExpectedNumber() > 0 and traci.simulation.getTime() < 60:
+            traci.simulationStep()
+            collisions += traci.simulation.getCollidingVehiclesNumber()
+    finally:
+        traci.close()
+    assert listener.controller.ballistic and listener.controller.dt == 0.4
+    assert listener.records >= 140 and inv.cav_steps > 100 and inv.checked_accel > 100
+    assert collisions == 0
