@@ -255,8 +255,8 @@ class SafetyAudit:
         here_before = self._seen[uid] == self._step - 1
         f.red_light_violations += int(s.red_crossings)
         # Realised deceleration over the last step, from SUMO's speeds.
-        if np.any(here_before & s.controlled):
-            k = np.flatnonzero(here_before & s.controlled)
+        if (here_before & s.controlled).any():
+            k = (here_before & s.controlled).nonzero()[0]
             accel = (s.speed[k] - self._speed[uid[k]]) / self.dt
             f.emergency_stops += int(np.count_nonzero(accel < -s.emergency_decel[k] - 1e-6))
 
@@ -272,10 +272,10 @@ class SafetyAudit:
         h = dist * dist - r * r
         # Figures over pairs within the audit's own reach, whatever reach the candidates had.
         both = s.controlled[i] & s.controlled[j] & (dist < self.reach(s.length))
-        if np.any(both):
+        if both.any():
             f.min_pair_distance_m = min(f.min_pair_distance_m, float(dist[both].min()))
             f.min_pair_h_m2 = min(f.min_pair_h_m2, float(h[both].min()))
-        unsafe = np.flatnonzero(h < -H_TOL)
+        unsafe = (h < -H_TOL).nonzero()[0]
         violation = np.zeros(unsafe.size, dtype=bool)
         now_unsafe: dict[int, _Unsafe] = {}
         if unsafe.size:
@@ -322,9 +322,9 @@ class SafetyAudit:
         self._stand_since[uid] = since
         waited = np.where(np.isfinite(since), s.time_s - since, 0.0)
         f = self.figures
-        if np.any(s.controlled):
+        if s.controlled.any():
             f.max_standing_s = max(f.max_standing_s, float(waited[s.controlled].max()))
-        if np.any(~s.controlled):
+        if (~s.controlled).any():
             f.max_standing_s_sumo = max(f.max_standing_s_sumo, float(waited[~s.controlled].max()))
 
     def finish(self, time_s: float) -> AuditFigures:
@@ -342,7 +342,7 @@ class SafetyAudit:
         """Whether each pair existed one step ago, in conflict (it was then in the safe set)."""
         both_here = here_before[i] & here_before[j]
         out = np.zeros(i.size, dtype=bool)
-        if np.any(both_here):
+        if both_here.any():
             ui, uj = s.uid[i[both_here]], s.uid[j[both_here]]
             centre = np.concatenate([self._centre[ui], self._centre[uj]])
             heading = np.concatenate([self._heading[ui], self._heading[uj]])

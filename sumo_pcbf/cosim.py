@@ -54,10 +54,20 @@ from numpy.typing import NDArray
 from .adaptive import StyleTable, pairwise_rows
 from .audit import AuditInput, SafetyAudit, conflict_mask, near_pairs, pair_radius
 from .estimator import EstimatorConfig, StyleEstimator, style_samples
-from .pairs import ConflictPairs, LaneTable, PairKind, conflict_pairs
+from .pairs import (
+    KIND_FOLLOWER,
+    KIND_LANE_CHANGE,
+    KIND_LEADER,
+    KIND_MERGE,
+    ConflictPairs,
+    LaneTable,
+    conflict_pairs,
+)
 from .pcbf import pad_alphas, pair_rows
 from .safety_filter import FilterProblem, FilterResult, FilterStatus, make_filter
 from .stops import can_stop, stop_accel_bound
+
+_RELAXED, _FALLBACK = int(FilterStatus.RELAXED), int(FilterStatus.FALLBACK)
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -197,7 +207,7 @@ class _Registry:
     def assign(self, ids: list[str]) -> tuple[IntArray, IntArray]:
         """uids of ``ids`` (new ones appended) and the indices of the new vehicles."""
         uid = np.fromiter(map(self.uid_of.get, ids, repeat(-1)), dtype=np.intp, count=len(ids))
-        new = np.flatnonzero(uid < 0)
+        new = (uid < 0).nonzero()[0]
         for k in new.tolist():
             u = len(self.names)
             self.uid_of[ids[k]] = u
@@ -239,7 +249,7 @@ def pair_geometry(
 ) -> PairGeometry:
     """Positions, radius and ``h`` of pairs (ego, other); ``projected`` pairs use ``dx . e_ego`` only."""
     x_i, x_j = centre[ego], centre[other].copy()
-    if np.any(projected):
+    if projected.any():
         e = heading[ego[projected]]
         dx = x_i[projected] - x_j[projected]
         along = np.einsum("pk,pk->p", dx, e)
@@ -273,21 +283,21 @@ def with_near_leaders(pairs: ConflictPairs, snap: Any, i: IntArray, j: IntArray)
     ahead_mean = np.einsum("pk,pk->p", snap.centre[other] - snap.centre[ego], mean)
     ahead_mean = np.where(ahead_mean == 0, (other > ego).astype(float), ahead_mean)
     new = snap.controlled[ego] & (ahead_mean > 0) & (along > 0)
-    if not np.any(new):
+    if not new.any():
         return pairs
     ego, other, along = ego[new], other[new], along[new]
     n = len(snap.ids)
     # Only a LEADER pair makes one redundant: a MERGE pair's row may be off (yield zones).
-    lead = pairs.kind == PairKind.LEADER
+    lead = pairs.kind == KIND_LEADER
     known = np.unique(pairs.ego[lead].astype(np.int64) * n + pairs.other[lead])
     fresh = ~np.isin(ego.astype(np.int64) * n + other, known)
-    if not np.any(fresh):
+    if not fresh.any():
         return pairs
     ego, other, along = ego[fresh], other[fresh], along[fresh]
     return _sorted_pairs(
         np.concatenate([pairs.ego, ego]),
         np.concatenate([pairs.other, other]),
-        np.concatenate([pairs.kind, np.full(ego.size, PairKind.LEADER, np.int8)]),
+        np.concatenate([pairs.kind, np.full(ego.size, KIND_LEADER, np.int8)]),
         np.concatenate([pairs.gap_m, along]),
     )
 
@@ -298,14 +308,14 @@ def with_route_leaders(pairs: ConflictPairs, route: Any) -> ConflictPairs:
     The lane table cannot follow a route past a diverge (or past more than one short line); SUMO's
     ``getLeader`` can. Pairs stay ordered by (ego, kind, other).
     """
-    if route is None or not np.any(route.asked_leader):
+    if route is None or not route.asked_leader.any():
         return pairs
-    drop = (pairs.kind == PairKind.LEADER) & route.asked_leader[pairs.ego]
-    ego = np.flatnonzero(route.leader >= 0)
+    drop = (pairs.kind == KIND_LEADER) & route.asked_leader[pairs.ego]
+    ego = (route.leader >= 0).nonzero()[0]
     keep = ~drop
     egos = np.concatenate([pairs.ego[keep], ego])
     other = np.concatenate([pairs.other[keep], route.leader[ego]])
-    kind = np.concatenate([pairs.kind[keep], np.full(ego.size, PairKind.LEADER, np.int8)])
+    kind = np.concatenate([pairs.kind[keep], np.full(ego.size, KIND_LEADER, np.int8)])
     gap = np.concatenate([pairs.gap_m[keep], route.leader_gap[ego]])
     return _sorted_pairs(egos, other, kind, gap)
 
@@ -543,7 +553,7 @@ class PcbfController:
         if overlap.size:
             # Overlapping lanes are searched as far as the horizon, like the lane table's pairs:
             # a vehicle must see the one it will touch early enough to slow down.
-            on = np.flatnonzero((snap.lane >= 0) & self.rules.has_overlap[np.maximum(snap.lane, 0)])
+            on = ((snap.lane >= 0) & self.rules.has_overlap[np.maximum(snap.lane, 0)]).nonzero()[0]
             a, b = near_pairs(snap.centre[on], self.horizon)
             a, b = on[a], on[b]
             key = snap.lane[a].astype(np.int64) * self.table.n_lanes + snap.lane[b]
@@ -565,8 +575,8 @@ class PcbfController:
         alpha[controlled] = self.style_alpha[reg.style[uid[controlled]]]
         primary = self._primary_partner(pairs, n)
         partner_alpha = None
-        if self.adaptive and self.estimate and np.any(controlled & (primary >= 0)):
-            egos = np.flatnonzero(controlled & (primary >= 0))
+        if self.adaptive and self.estimate and (controlled & (primary >= 0)).any():
+            egos = (controlled & (primary >= 0)).nonzero()[0]
             slots = self.estimator.slots(uid[egos], uid[primary[egos]])
             est_alpha = self.estimator.alpha(slots)
             conv = self.estimator.converged(slots)
@@ -614,8 +624,8 @@ class PcbfController:
         stop[blocked] = np.minimum(stop[blocked], route.signal_m[blocked])
         stop -= STOP_LINE_MARGIN_M
         yellow = route.stop_yellow & np.isfinite(stop)
-        if np.any(yellow):
-            k = np.flatnonzero(yellow)
+        if yellow.any():
+            k = yellow.nonzero()[0]
             decel = -self.registry.a_min[snap.uid[k]]
             go = ~can_stop(snap.speed[k], stop[k], decel, self.dt, self.ballistic)
             stop[k[go]] = np.inf
@@ -628,9 +638,9 @@ class PcbfController:
         own length plus :data:`CLEAR_M` beyond the stop line: entering would block the junction."""
         n = len(snap.ids)
         near = np.isfinite(signal_m)
-        if not np.any(near):
+        if not near.any():
             return np.zeros(n, dtype=bool)
-        lead = np.flatnonzero((pairs.kind == PairKind.LEADER) & (pairs.gap_m > 0) & near[pairs.ego])
+        lead = ((pairs.kind == KIND_LEADER) & (pairs.gap_m > 0) & near[pairs.ego]).nonzero()[0]
         e, o = pairs.ego[lead], pairs.other[lead]
         room = pairs.gap_m[lead] - snap.length[o] - signal_m[e]  # free road beyond the line [m]
         jam = (room >= 0) & (room < snap.length[e] + CLEAR_M) & (snap.speed[o] < CRAWL_MPS)
@@ -642,7 +652,7 @@ class PcbfController:
         """Every row ``c a <= d`` of the controlled vehicles, as (vehicle, c, d) arrays."""
         controlled = snap.controlled
         n = len(snap.ids)
-        is_lc = pairs.kind == PairKind.LANE_CHANGE
+        is_lc = pairs.kind == KIND_LANE_CHANGE
         ego_ctrl = controlled[pairs.ego]
         # The rear vehicle is responsible: a controlled vehicle does not speed up to escape a
         # same-line follower (that row would push it into a stopped queue ahead). Follower pairs
@@ -650,14 +660,14 @@ class PcbfController:
         # P-CBF negotiation of who merges first). The same holds for the target lane's follower
         # during a lane change: it is checked by the lane-change gate, not enforced as a row.
         rows_mask = (
-            ego_ctrl & (pairs.kind != PairKind.FOLLOWER) & (~is_lc | (lc_open[pairs.ego] & (pairs.gap_m > 0)))
+            ego_ctrl & (pairs.kind != KIND_FOLLOWER) & (~is_lc | (lc_open[pairs.ego] & (pairs.gap_m > 0)))
         )
         # In a yield zone the merge order is SUMO's right of way, not the P-CBF negotiation (the
         # two could disagree and each side wait for the other).
-        rows_mask &= ~((pairs.kind == PairKind.MERGE) & yielding[pairs.ego])
-        ri = np.flatnonzero(rows_mask)
+        rows_mask &= ~((pairs.kind == KIND_MERGE) & yielding[pairs.ego])
+        ri = rows_mask.nonzero()[0]
         local = np.full(n, -1, dtype=np.intp)
-        ci = np.flatnonzero(controlled)
+        ci = controlled.nonzero()[0]
         local[ci] = np.arange(ci.size)
         row_veh, row_c, row_d = [], [], []
         if ri.size:
@@ -666,7 +676,7 @@ class PcbfController:
             row_c.append(rows.c)
             row_d.append(rows.d)
         # Stop points: keep the vehicle able to stop before them at its hardest braking.
-        stopping = np.flatnonzero(controlled & np.isfinite(stop_m))
+        stopping = (controlled & np.isfinite(stop_m)).nonzero()[0]
         if stopping.size:
             decel = -self.registry.a_min[snap.uid[stopping]]
             bound = stop_accel_bound(snap.speed[stopping], stop_m[stopping], decel, self.dt, self.ballistic)
@@ -714,7 +724,7 @@ class PcbfController:
         at any speed).
         """
         reg, uid = self.registry, snap.uid
-        ci = np.flatnonzero(snap.controlled)
+        ci = snap.controlled.nonzero()[0]
         speed, length = snap.speed, snap.length
         v_des = (
             self.geometry.speed_limit[snap.lane[ci]] * reg.speed_factor[uid[ci]]
@@ -724,9 +734,9 @@ class PcbfController:
         a_cruise = np.clip(self.nominal_gain * (v_des - speed[ci]), -self.nominal_decel, self.nominal_accel)
         if not self.keep_headway:
             return a_cruise
-        merge = (pairs.kind == PairKind.MERGE) & ~yielding[pairs.ego]  # yield zones: SUMO's order
-        ahead = (pairs.gap_m > 0) & ((pairs.kind == PairKind.LEADER) | merge)
-        changing = (pairs.kind == PairKind.LANE_CHANGE) & pending[pairs.ego]
+        merge = (pairs.kind == KIND_MERGE) & ~yielding[pairs.ego]  # yield zones: SUMO's order
+        ahead = (pairs.gap_m > 0) & ((pairs.kind == KIND_LEADER) | merge)
+        changing = (pairs.kind == KIND_LANE_CHANGE) & pending[pairs.ego]
         target_leader = changing & (pairs.gap_m > 0)
         # Courtesy: a controlled vehicle lets in the vehicle ahead of it that must change into its
         # lane and is running out of lane (the P-CBF negotiation of an acceleration lane).
@@ -738,11 +748,11 @@ class PcbfController:
         courtesy &= -pairs.gap_m >= pair_radius(self.r_safe, length[pairs.ego], length[pairs.other])
         a_follow = np.full(speed.size, np.inf)
         for sel, floor, swap in (
-            (np.flatnonzero(ahead & snap.controlled[pairs.ego]), -np.inf, False),
+            ((ahead & snap.controlled[pairs.ego]).nonzero()[0], -np.inf, False),
             # Falling in behind the target lane's leader (or letting a merger in) is done gently:
             # braking hard beside the target lane would only lose the speed the merge needs.
-            (np.flatnonzero(target_leader), -self.nominal_decel, False),
-            (np.flatnonzero(courtesy), 0.5 * self.a_min, True),
+            (target_leader.nonzero()[0], -self.nominal_decel, False),
+            (courtesy.nonzero()[0], 0.5 * self.a_min, True),
         ):
             if not sel.size:
                 continue
@@ -766,8 +776,8 @@ class PcbfController:
             )
             np.minimum.at(a_follow, e, np.maximum(acc, floor))
         stopping = np.isfinite(stop_m)
-        if np.any(stopping):
-            k = np.flatnonzero(stopping)
+        if stopping.any():
+            k = stopping.nonzero()[0]
             gap = stop_m[k]
             acc = self.follow_gap_gain * (gap - self.standstill_gap - self.time_gap * speed[k]) - (
                 self.follow_speed_gain * speed[k]
@@ -784,7 +794,7 @@ class PcbfController:
     def _primary_partner(self, pairs: ConflictPairs, n: int) -> IntArray:
         """Each vehicle's merge or lane-change partner nearest in gap (-1 if none): its negotiator."""
         primary = np.full(n, -1, dtype=np.intp)
-        sel = np.flatnonzero((pairs.kind == PairKind.MERGE) | (pairs.kind == PairKind.LANE_CHANGE))
+        sel = ((pairs.kind == KIND_MERGE) | (pairs.kind == KIND_LANE_CHANGE)).nonzero()[0]
         if sel.size:
             order = sel[np.lexsort((np.abs(pairs.gap_m[sel]), pairs.ego[sel]))]
             ego = pairs.ego[order]
@@ -811,13 +821,13 @@ class PcbfController:
         if route is not None:
             pending = snap.controlled & (route.change_target >= 0)
         open_ = np.zeros(n, dtype=bool)
-        if not np.any(pending):
+        if not pending.any():
             return pending, open_
         reg, uid = self.registry, snap.uid
         # Share of the hardest braking a change may ask of the ego and of the follower: half, and
         # all of it once the lane is running out (as SUMO's drivers accept a gap there).
         share = np.where(route.lane_end_m < COURTESY_M, 1.0, 0.5)
-        lc = np.flatnonzero((pairs.kind == PairKind.LANE_CHANGE) & snap.controlled[pairs.ego])
+        lc = ((pairs.kind == KIND_LANE_CHANGE) & snap.controlled[pairs.ego]).nonzero()[0]
         blocked = np.zeros(n, dtype=bool)
         np.logical_or.at(blocked, pairs.ego[lc[geo.h[lc] < 0]], True)
         ahead, behind = lc[pairs.gap_m[lc] > 0], lc[pairs.gap_m[lc] <= 0]
@@ -859,18 +869,18 @@ class PcbfController:
         """Accelerations for the next step, and lane-change modes where the gate changed its mind."""
         from .sumo.observe import set_accelerations
 
-        ci = np.flatnonzero(snap.controlled)
+        ci = snap.controlled.nonzero()[0]
         set_accelerations(sim, snap.ids, ci, accel, self.dt)
         reg, uid = self.registry, snap.uid
         want = np.where(pending & ~lc_open, LC_MODE_BLOCKED, LC_MODE_STRATEGIC)
-        change = np.flatnonzero(snap.controlled & (reg.lc_mode[uid] != want))
+        change = (snap.controlled & (reg.lc_mode[uid] != want)).nonzero()[0]
         V = sim.vehicle
         for k in change.tolist():
             V.setLaneChangeMode(snap.ids[k], int(want[k]))
             reg.lc_mode[uid[k]] = want[k]
         # In a yield zone SUMO's right of way and safe speed stay on top of the command.
         mode = np.where(yielding, SPEED_MODE_YIELD, SPEED_MODE_TAKEOVER)
-        for k in np.flatnonzero(snap.controlled & (reg.speed_mode[uid] != mode)).tolist():
+        for k in (snap.controlled & (reg.speed_mode[uid] != mode)).nonzero()[0].tolist():
             V.setSpeedMode(snap.ids[k], int(mode[k]))
             reg.speed_mode[uid[k]] = mode[k]
 
@@ -893,7 +903,7 @@ class PcbfController:
             self.r_safe,
             pairs.ego,
             pairs.other,
-            pairs.kind == PairKind.LANE_CHANGE,
+            pairs.kind == KIND_LANE_CHANGE,
         )
         pending, lc_open = self._lane_change_gate(snap, pairs, geo, alpha)
         stop_m = self._stop_points(snap, pairs)
@@ -908,7 +918,7 @@ class PcbfController:
 
     def _filter(self, snap, pairs, pending, stop_m, row_veh, row_c, row_d, yielding):
         """Nominal accelerations and one batched filter call for every controlled vehicle."""
-        ci = np.flatnonzero(snap.controlled)
+        ci = snap.controlled.nonzero()[0]
         if ci.size == 0:
             return None, np.zeros(0), np.zeros(0)
         reg, uid = self.registry, snap.uid
@@ -921,8 +931,8 @@ class PcbfController:
         c = self.counters
         c["cav_steps"] += int(ci.size)
         c["interventions"] += int(np.count_nonzero(result.intervened))
-        c["relaxed_steps"] += int(np.count_nonzero(result.status == FilterStatus.RELAXED))
-        c["fallback_steps"] += int(np.count_nonzero(result.status == FilterStatus.FALLBACK))
+        c["relaxed_steps"] += int(np.count_nonzero(result.status == _RELAXED))
+        c["fallback_steps"] += int(np.count_nonzero(result.status == _FALLBACK))
         return result, a_nom, accel
 
     # -- audit -------------------------------------------------------------------------------
@@ -969,7 +979,7 @@ class PcbfController:
 
     def _record(self, snap, pairs, geo, alpha, a_nom, accel, result, unsafe, yielding) -> StepRecord:
         n = len(snap.ids)
-        ci = np.flatnonzero(snap.controlled)
+        ci = snap.controlled.nonzero()[0]
         reg, uid = self.registry, snap.uid
         a_nom_all = np.full(n, np.nan)
         a_cmd_all = np.full(n, np.nan)
@@ -981,7 +991,7 @@ class PcbfController:
             lo_all[ci], hi_all[ci] = reg.a_min[uid[ci]], reg.a_max[uid[ci]]
         listening = self.on_step is not None
         if listening:
-            safety = snap.designated[pairs.ego] & (pairs.kind != PairKind.LANE_CHANGE)
+            safety = snap.designated[pairs.ego] & (pairs.kind != KIND_LANE_CHANGE)
             both = safety & snap.designated[pairs.other]
             pair_arrays = (
                 geo.h[safety],
@@ -1043,19 +1053,19 @@ class PcbfController:
         here = reg.seen_step[prev.uid] == self.step_index
         a_real = np.where(here, (reg.speed_now[prev.uid] - prev.speed) / self.dt, np.nan)  # NaN: gone
         p = prev.pairs
-        watched = (p.kind == PairKind.MERGE) | (p.kind == PairKind.LANE_CHANGE)
+        watched = (p.kind == KIND_MERGE) | (p.kind == KIND_LANE_CHANGE)
         if self.scenario.estimator.targets == "all":
-            watched |= p.kind == PairKind.LEADER
+            watched |= p.kind == KIND_LEADER
         obs_mask = reg.controlled[prev.uid[p.ego]] & watched
-        if not np.any(obs_mask):
+        if not obs_mask.any():
             return
         # Partners of each target: its LEADER and MERGE pairs.
-        part = np.flatnonzero((p.kind == PairKind.LEADER) | (p.kind == PairKind.MERGE))
+        part = ((p.kind == KIND_LEADER) | (p.kind == KIND_MERGE)).nonzero()[0]
         order = part[np.argsort(p.ego[part], kind="stable")]
         n_prev = prev.uid.size
         counts = np.bincount(p.ego[order], minlength=n_prev)
         starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
-        obs_pairs = np.flatnonzero(obs_mask)
+        obs_pairs = obs_mask.nonzero()[0]
         tgt = p.other[obs_pairs]
         reps = counts[tgt]
         if reps.sum() == 0:
@@ -1069,7 +1079,7 @@ class PcbfController:
         o_rep, j_rep, k_rep, pk = o_rep[ok], j_rep[ok], k_rep[ok], pk[ok]
         if not o_rep.size:
             return
-        projected = p.kind[pk] == PairKind.LANE_CHANGE
+        projected = p.kind[pk] == KIND_LANE_CHANGE
         g = pair_geometry(prev.centre, prev.heading, prev.length, self.r_safe, j_rep, k_rep, projected)
         xj, xk, r = g.x_i, g.x_j, g.r
         s = style_samples(

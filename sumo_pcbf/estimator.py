@@ -347,14 +347,14 @@ class StyleEstimator:
         if scale is not None:
             gated &= y >= cfg.significance * np.asarray(scale, dtype=np.float64).reshape(-1)
         accepted = np.zeros(h.size, dtype=bool)
-        if not np.any(gated):
+        if not gated.any():
             return UpdateReport(accepted, gated, np.zeros(0, dtype=np.intp))
 
-        gi = np.flatnonzero(gated)
+        gi = gated.nonzero()[0]
         gs, gh, gy = slots[gi], h[gi], y[gi]
         # A pair's reference h is its first informative sample's h.
         fresh = self._h_ref[gs] == 0
-        if np.any(fresh):
+        if fresh.any():
             first_slot, first_idx = np.unique(gs[fresh], return_index=True)
             self._h_ref[first_slot] = gh[fresh][first_idx]
         order, rank, first = _group_ranks(gs)
@@ -369,12 +369,12 @@ class StyleEstimator:
         z = _powers(gh / href, q)
         yn = gy / href
         rel = np.full(gi.size, np.inf)
-        if np.any(frozen):
+        if frozen.any():
             # A converged estimate is frozen (the paper's Algorithm 1 stops learning then);
             # samples only monitor it: relative residual against the estimate.
             sf = gs[frozen]
             rel[frozen] = 1.0 - np.einsum("sq,sq->s", z[frozen], self._theta[sf]) / yn[frozen]
-        if np.any(learning):
+        if learning.any():
             # Standardised prediction error of the weighted row w = z / y against the pair's
             # fit: e / sqrt(1 + w^T S^-1 w). It is the rise in the fit's residual norm if the
             # sample joined, so a binding sample passes even where the estimate extrapolates
@@ -390,11 +390,11 @@ class StyleEstimator:
         above = est & (rel > cfg.envelope_tol)
 
         touched = []
-        if np.any(on_env):
+        if on_env.any():
             s_on = gs[on_env]
             # Keep features near 1: move a pair's units when h drifted a decade from h_ref.
             drift = np.abs(np.log10(gh[on_env] / href[on_env])) > 1.0
-            if np.any(drift):
+            if drift.any():
                 moved, first = np.unique(s_on[drift], return_index=True)
                 self._rescale(moved, gh[on_env][drift][first])
                 href = self._h_ref[gs]
@@ -417,7 +417,7 @@ class StyleEstimator:
             ok = self._establish(candidates)
             self._since[candidates] = 0
             self._wait[candidates] = np.where(ok, q + 1, np.minimum(2 * self._wait[candidates], cfg.max_wait))
-            if np.any(ok):
+            if ok.any():
                 touched.append(candidates[ok])
                 # Samples of this step that ended up in a fresh fit count as accepted.
                 refit = np.isin(gs, candidates[ok])
@@ -457,7 +457,7 @@ class StyleEstimator:
         """
         q = self.config.q
         for k in range(int(rank.max(initial=0)) + 1):
-            sel = np.flatnonzero(rank == k) if k or rank.any() else slice(None)
+            sel = (rank == k).nonzero()[0] if k or rank.any() else slice(None)
             sl = slots[sel]
             R = self._R[sl]
             r = self._r[sl]
@@ -492,7 +492,7 @@ class StyleEstimator:
         self._buf_h[gs, pos] = gh
         self._buf_y[gs, pos] = gy
         so = gs[order]
-        starts = np.flatnonzero(first)
+        starts = first.nonzero()[0]
         u = so[starts]
         count = np.diff(np.append(starts, so.size))
         self._buf_pos[u] = (self._buf_pos[u] + count) % w
@@ -556,7 +556,7 @@ class StyleEstimator:
             for offset in range(stride)
         ]
         for pos in seeds:
-            idx = np.flatnonzero(~ok & (n_buf > pos[-1]))
+            idx = (~ok & (n_buf > pos[-1])).nonzero()[0]
             if not idx.size:
                 continue
             seed = np.zeros((idx.size, w), dtype=bool)
@@ -566,7 +566,7 @@ class StyleEstimator:
             ok[won] = True
             keep[won] = seed[exact]
             fit_R[won], fit_r[won] = R[exact], r[exact]
-        idx = np.flatnonzero(ok)
+        idx = ok.nonzero()[0]
         if idx.size:
             # Grow each seed fit in one step: every buffered sample whose standardised prediction
             # error against the seed fit is within tolerance joins, and the joint fit is kept if
@@ -579,7 +579,7 @@ class StyleEstimator:
             std = e / np.sqrt(1.0 + np.einsum("cqw,cqw->cw", u, u))
             trial = keep[idx] | (valid[idx] & (np.abs(std) <= cfg.envelope_tol))
             grown = np.any(trial & ~keep[idx], axis=1)
-            if np.any(grown):
+            if grown.any():
                 g = idx[grown]
                 exact, R2, r2 = fit(g, trial[grown])
                 keep[g[exact]] = trial[grown][exact]

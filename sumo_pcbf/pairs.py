@@ -101,6 +101,11 @@ class PairKind(IntEnum):
     LANE_CHANGE = 3  # on a lane that must be left: nearest ahead and behind on the target lane
 
 
+# The kinds as plain ints for the hot path: an IntEnum member lookup costs about 1.5 us in
+# Python 3.11 (``EnumType.__getattr__``), dozens of times per step.
+KIND_LEADER, KIND_FOLLOWER, KIND_MERGE, KIND_LANE_CHANGE = (int(k) for k in PairKind)
+
+
 _N_KINDS = len(PairKind)
 _LEADER_SLOT, _FOLLOWER_SLOT = 0, 1  # the first two columns of the pair matrix
 

@@ -120,6 +120,10 @@ class FilterStatus(IntEnum):
     FALLBACK = 2
 
 
+# Plain ints for the hot path (an IntEnum member lookup is slow in Python 3.11).
+_OPTIMAL, _RELAXED, _FALLBACK = (int(k) for k in FilterStatus)
+
+
 @dataclass(frozen=True)
 class FilterProblem:
     """One step's batch: ``n`` vehicles, ``m`` rows, acceleration dimension ``dim``.
@@ -215,17 +219,17 @@ class FilterResult:
     @property
     def n_relaxed(self) -> int:
         """Vehicles whose rows were relaxed this step."""
-        return int(np.count_nonzero(self.status == FilterStatus.RELAXED))
+        return int(np.count_nonzero(self.status == _RELAXED))
 
     @property
     def n_fallback(self) -> int:
         """Vehicles that fell back this step."""
-        return int(np.count_nonzero(self.status == FilterStatus.FALLBACK))
+        return int(np.count_nonzero(self.status == _FALLBACK))
 
     @property
     def infeasible(self) -> BoolArray:
         """Vehicles whose constraints could not all be met (RELAXED or FALLBACK)."""
-        return self.status != FilterStatus.OPTIMAL
+        return self.status != _OPTIMAL
 
 
 class SafetyFilter(Protocol):
@@ -302,9 +306,9 @@ def _policy_1d(problem: FilterProblem) -> _Policy1D:
     hi = np.minimum(a_max, hi_rows)
     fallback = ~(hi >= a_min) | broken  # the rows ahead cannot be met within the bounds
     feasible = (lo <= hi) & ~fallback  # every row ahead and behind can be met
-    status = np.full(n, FilterStatus.RELAXED, dtype=np.int8)
-    status[feasible & ~flat_unmet] = FilterStatus.OPTIMAL
-    status[fallback] = FilterStatus.FALLBACK
+    status = np.full(n, _RELAXED, dtype=np.int8)
+    status[feasible & ~flat_unmet] = _OPTIMAL
+    status[fallback] = _FALLBACK
     # OPTIMAL and RELAXED (b): clip to [lo, hi]; RELAXED (a): drop the rows behind, clip to [a_min, hi].
     floor = np.where(feasible, lo, a_min)
     with np.errstate(invalid="ignore"):
@@ -589,7 +593,7 @@ class OsqpFilter:
             info["osqp_replaced"] = float(np.count_nonzero(bad))
             return _diagnose(problem, accel.reshape(problem.a_nom.shape), status, self.name, info)
 
-        status = np.full(n, FilterStatus.OPTIMAL, dtype=np.int8)
+        status = np.full(n, _OPTIMAL, dtype=np.int8)
         result = _diagnose(problem, accel, status, self.name)
         # Post-check in acceleration units: which rows are violated, and was that the slack's doing?
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -605,10 +609,10 @@ class OsqpFilter:
         broken |= ~np.all(np.isfinite(a_nom), axis=1)
         relaxed = violated & slack_used & ~broken
         fail = (violated & ~slack_used) | broken | (not solved) | ~finite
-        status[relaxed] = FilterStatus.RELAXED
+        status[relaxed] = _RELAXED
         if np.any(fail):
             accel = np.where(fail[:, None], problem.fallback_accel(), accel)
-            status[fail] = FilterStatus.FALLBACK
+            status[fail] = _FALLBACK
         return _diagnose(problem, accel, status, self.name, info)
 
 

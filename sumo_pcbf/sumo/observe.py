@@ -37,6 +37,7 @@ BoolArray = NDArray[np.bool_]
 __all__ = [
     "RouteView",
     "Snapshot",
+    "fast",
     "read_motion",
     "read_new_vehicles",
     "red_light_crossings",
@@ -88,6 +89,17 @@ class Snapshot:
     red_crossings: int = 0
 
 
+def fast(sim: ModuleType, domain: str, name: str):
+    """``sim.<domain>.<name>``; under libsumo the compiled function beneath its Python wrapper.
+
+    The wrapper is one more Python call per vehicle and variable: about a third of a getter's cost,
+    0.4 ms per step for the four reads of 1000 vehicles (``benchmarks/bench_cosim.py``).
+    """
+    raw = getattr(sim, "_libsumo", None)
+    function = getattr(raw, f"{domain}_{name}", None) if raw is not None else None
+    return function if function is not None else getattr(getattr(sim, domain), name)
+
+
 def vehicles_by_lane(sim: ModuleType, table: LaneTable, last_count: int) -> tuple[list[str], IntArray]:
     """All vehicles and their lane indices.
 
@@ -97,13 +109,13 @@ def vehicles_by_lane(sim: ModuleType, table: LaneTable, last_count: int) -> tupl
     """
     lane_ids = table.lane_ids
     if last_count > len(lane_ids):
-        per_lane = list(map(sim.lane.getLastStepVehicleIDs, lane_ids))
+        per_lane = list(map(fast(sim, "lane", "getLastStepVehicleIDs"), lane_ids))
         counts = np.fromiter(map(len, per_lane), dtype=np.intp, count=len(per_lane))
         ids = [vid for group in per_lane for vid in group]
         if len(set(ids)) == len(ids):  # a continuous lane change lists a vehicle twice
             return ids, np.repeat(np.arange(len(lane_ids), dtype=np.intp), counts)
     ids = list(sim.vehicle.getIDList())
-    return ids, table.index_of(list(map(sim.vehicle.getLaneID, ids)))
+    return ids, table.index_of(list(map(fast(sim, "vehicle", "getLaneID"), ids)))
 
 
 def read_new_vehicles(sim: ModuleType, ids: list[str], new: IntArray, reg: Any, uid: IntArray) -> list[str]:
@@ -125,11 +137,12 @@ def read_new_vehicles(sim: ModuleType, ids: list[str], new: IntArray, reg: Any, 
 
 def read_motion(sim: ModuleType, ids: list[str]) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """Speed [m/s], lane position [m], front position (n, 2) [m] and unit heading (n, 2)."""
-    V, n = sim.vehicle, len(ids)
-    speed = np.fromiter(map(V.getSpeed, ids), dtype=np.float64, count=n)
-    lanepos = np.fromiter(map(V.getLanePosition, ids), dtype=np.float64, count=n)
-    front = np.array(list(map(V.getPosition, ids)), dtype=np.float64).reshape(n, 2)
-    angle = np.radians(90.0 - np.fromiter(map(V.getAngle, ids), dtype=np.float64, count=n))
+    n = len(ids)
+    speed = np.fromiter(map(fast(sim, "vehicle", "getSpeed"), ids), dtype=np.float64, count=n)
+    lanepos = np.fromiter(map(fast(sim, "vehicle", "getLanePosition"), ids), dtype=np.float64, count=n)
+    front = np.array(list(map(fast(sim, "vehicle", "getPosition"), ids)), dtype=np.float64).reshape(n, 2)
+    angle = np.fromiter(map(fast(sim, "vehicle", "getAngle"), ids), dtype=np.float64, count=n)
+    angle = np.radians(90.0 - angle)
     heading = np.stack([np.cos(angle), np.sin(angle)], axis=1)
     return speed, lanepos, front, heading
 
@@ -151,7 +164,7 @@ def route_view(
     V = sim.vehicle
     n = len(snap.ids)
     ids, uid, lane, lanepos = snap.ids, snap.uid, snap.lane, snap.lanepos
-    ctrl = np.flatnonzero(snap.controlled)  # controlled vehicles are on known lanes
+    ctrl = snap.controlled.nonzero()[0]  # controlled vehicles are on known lanes
     view = RouteView(
         leader=np.full(n, -1, dtype=np.intp),
         leader_gap=np.full(n, np.inf),
@@ -181,7 +194,7 @@ def route_view(
     # Lane changes the route needs: cached per (vehicle, lane), asked when the vehicle enters a lane.
     uid_c = uid[ctrl]
     stale = reg.best_lane[uid_c] != lane_c
-    if np.any(stale):
+    if stale.any():
         for k in ctrl[stale].tolist():
             offset, length = 0, np.inf
             lane_id = table.lane_ids[lane[k]]
@@ -195,7 +208,7 @@ def route_view(
             reg.best_target[u] = target
     target = reg.best_target[uid_c]
     changing = target >= 0
-    if np.any(changing):
+    if changing.any():
         k = ctrl[changing]
         view.change_target[k] = target[changing]
         view.lane_end_m[k] = reg.best_length[uid[k]] - lanepos[k]
@@ -240,10 +253,10 @@ def red_light_crossings(
     moved = designated & (prev_lane >= 0) & (lane != prev_lane)
     moved &= rules.has_tls_lane[np.maximum(prev_lane, 0)]
     moved &= (rules.lane_key[np.maximum(prev_lane, 0)] >> 8) != (rules.lane_key[np.maximum(lane, 0)] >> 8)
-    moved = np.flatnonzero(moved)  # left a signalised lane for another edge (not a lane change)
+    moved = moved.nonzero()[0]  # left a signalised lane for another edge (not a lane change)
     count = 0
     for k in moved.tolist():
-        links = np.flatnonzero(rules.tls_from == prev_lane[k])
+        links = (rules.tls_from == prev_lane[k]).nonzero()[0]
         used = links[(rules.tls_via[links] == lane[k]) | (rules.tls_to[links] == lane[k])]
         if used.size == 0:
             if links.size != 1:  # changed lane before the line, or skipped ahead: not a crossing
@@ -267,6 +280,7 @@ def set_accelerations(
     sim: ModuleType, ids: list[str], vehicles: IntArray, accel: FloatArray, dt: float
 ) -> None:
     """Command each vehicle's acceleration for the next step (realised exactly under speed mode 32)."""
-    set_accel = sim.vehicle.setAcceleration
-    for k, a in zip(vehicles.tolist(), accel.tolist(), strict=True):
-        set_accel(ids[k], a, dt)
+    set_accel = fast(sim, "vehicle", "setAcceleration")
+    names = [ids[k] for k in vehicles.tolist()]
+    for _ in map(set_accel, names, accel.tolist(), repeat(dt, len(names))):
+        pass
