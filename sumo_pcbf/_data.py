@@ -11,7 +11,7 @@ import importlib.resources
 from pathlib import Path
 from typing import Literal
 
-__all__ = ["DataKind", "default_scenario_path", "shipped_dir"]
+__all__ = ["DataKind", "default_scenario_path", "shipped_dir", "working_default_scenario"]
 
 DataKind = Literal["scenarios", "networks"]
 _KINDS: tuple[str, ...] = ("scenarios", "networks")
@@ -42,3 +42,11 @@ def shipped_dir(kind: DataKind) -> Path:
 def default_scenario_path() -> Path:
     """The default scenario, ``onramp.toml`` in the shipped scenarios folder."""
     return shipped_dir("scenarios") / DEFAULT_SCENARIO_FILE
+
+
+def working_default_scenario() -> Path:
+    """The scenario ``run`` and ``check`` use when given none: ``scenarios/onramp.toml`` of the working
+    directory when it has one (a source checkout, or a folder written by ``sumo-pcbf init``), so that
+    editing that file has an effect; else the shipped copy (:func:`default_scenario_path`)."""
+    local = Path("scenarios") / DEFAULT_SCENARIO_FILE
+    return local if local.is_file() else default_scenario_path()

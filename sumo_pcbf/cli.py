@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from . import __version__
-from .errors import ScenarioError, SimulationError, SumoPcbfError
+from .errors import ScenarioError, SimulationError, SumoPcbfError, Terminated
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_REQUIREMENT = 0, 1, 2, 3
 
@@ -50,20 +50,48 @@ def _report(args: argparse.Namespace) -> int:
     return report_command(args)
 
 
+def _init(args: argparse.Namespace) -> int:
+    from .scenario import init_folder
+
+    for line in init_folder(Path(args.dir), force=args.force):
+        print(line)
+    return EXIT_OK
+
+
 def _network(args: argparse.Namespace) -> int:
     from .sumo.networks import network_command
 
     return network_command(args)
 
 
+def _shown(path: Path | None) -> str:
+    """A scenario file as the user would name it: relative to the working directory when inside it."""
+    if path is None:
+        return "(no file)"
+    try:
+        return str(path.resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
+
+
+def _scenario_line(args: argparse.Namespace, scenario) -> str:
+    if args.scenario:
+        return f"scenario: {args.scenario}"
+    shown = _shown(scenario.source)
+    note = (
+        ""
+        if not Path(shown).is_absolute()
+        else " (the shipped default; `sumo-pcbf init` writes an editable copy)"
+    )
+    return f"scenario: {shown}{note}"
+
+
 def _check(args: argparse.Namespace) -> int:
     from .scenario import describe_scenario, load_scenario
 
     scenario = load_scenario(args.scenario, args.set, sumocfg=args.sumocfg)
-    print(
-        f"{args.scenario or 'default scenario'}: ok "
-        f"({scenario.name}, controller {scenario.control.controller})"
-    )
+    print(_scenario_line(args, scenario))
+    print(f"ok ({scenario.name}, controller {scenario.control.controller})")
     print("\n".join("  " + line for line in describe_scenario(scenario)))
     return EXIT_OK
 
@@ -124,6 +152,7 @@ def _run(args: argparse.Namespace) -> int:
     # Refuse a requirement on a figure the summary never has before spending a run on it.
     validate_names(requirements, set(SUMMARY_NUMBERS))
     scenario = load_scenario(args.scenario, args.set, sumocfg=args.sumocfg)
+    print(_scenario_line(args, scenario), flush=True)
     out = Path(args.out) if args.out else Path("runs") / scenario.name
     try:
         result = run(scenario, out_dir=out, seed=args.seed, gui=args.gui, handle_signals=True)
@@ -156,18 +185,31 @@ _SUMOCFG_HELP = (
 )
 
 
+class _OneLineParser(argparse.ArgumentParser):
+    """argparse with its usage errors on one line (like every other error of the command line)."""
+
+    def error(self, message: str):
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
-    parser = argparse.ArgumentParser(
+    parser = _OneLineParser(
         prog="sumo-pcbf",
         description="Parametric control barrier functions for safe, style-aware merging in SUMO.",
     )
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
-    commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    commands = parser.add_subparsers(
+        dest="command", metavar="COMMAND", required=True, parser_class=_OneLineParser
+    )
 
     run = commands.add_parser("run", help="run a scenario (default: the shipped on-ramp scenario)")
     run.add_argument(
-        "scenario", nargs="?", default=None, help="scenario TOML file (default: scenarios/onramp.toml)"
+        "scenario",
+        nargs="?",
+        default=None,
+        help="scenario TOML file (default: scenarios/onramp.toml of the working directory if it has "
+        "one, else the shipped copy; `sumo-pcbf init` writes an editable one)",
     )
     run.add_argument("--out", metavar="DIR", help="output folder (default: runs/<scenario name>)")
     run.add_argument("--sumocfg", metavar="FILE", help=_SUMOCFG_HELP)
@@ -191,10 +233,23 @@ def build_parser() -> argparse.ArgumentParser:
     run.set_defaults(handler=_run)
 
     check = commands.add_parser("check", help="validate a scenario without running it")
-    check.add_argument("scenario", nargs="?", default=None)
-    check.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    check.add_argument("scenario", nargs="?", default=None, help="scenario TOML file (default: as for run)")
+    check.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a scenario key (TOML literal)",
+    )
     check.add_argument("--sumocfg", metavar="FILE", help=_SUMOCFG_HELP)
     check.set_defaults(handler=_check)
+
+    init = commands.add_parser(
+        "init", help="write an editable copy of the default scenario and its network into DIR"
+    )
+    init.add_argument("dir", metavar="DIR", nargs="?", default=".", help="target folder (default: here)")
+    init.add_argument("--force", action="store_true", help="overwrite files that exist")
+    init.set_defaults(handler=_init)
 
     demo = commands.add_parser("demo", help="SUMO-free demo of the filter and the estimator (car following)")
     demo.add_argument("--dt", type=float, default=0.1, help="control step [s] (default 0.1)")
@@ -244,9 +299,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SumoPcbfError as exc:
         _error(str(exc))
         return EXIT_USAGE
+    except Terminated:
+        _error("terminated by SIGTERM; run the same command again to resume a sweep")
+        return 128 + int(signal.SIGTERM)
     except KeyboardInterrupt:
         _error("interrupted; run the same command again to resume a sweep")
-        return 130
+        return 128 + int(signal.SIGINT)
 
 
 if __name__ == "__main__":

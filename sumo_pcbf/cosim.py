@@ -85,6 +85,7 @@ CLEAR_M = 3.0  # [m] room beyond a junction, besides its own length, a vehicle n
 CRAWL_MPS = 2.0  # [m/s] a leader slower than this beyond a junction may not clear it in time
 COURTESY_M = 100.0  # [m] a merger this close to its lane's end is let in by the controlled follower
 NEAR_REACH_R_SAFE = 3.0
+RELEASE_EVERY_S = 10.0  # [s] how often the estimator frees the pairs of vehicles that left
 """Vehicles ahead whose bodies overlap the ego's path within this many ``R_safe`` are conflict pairs
 even where the lane graph does not relate them (two branches of a diverge that still overlap)."""
 ROW_MARGIN_M = 1e-3
@@ -426,6 +427,8 @@ class PcbfController:
         self._signals: dict[str, str] = {}
         self.prev: _Previous | None = None
         self.step_index = 0
+        self._release_every = max(1, round(RELEASE_EVERY_S / self.dt))
+        self._released_to = 0  # vehicles last seen before this step have been released
         self.estimate_log: list[tuple[np.ndarray, ...]] = []
         lane_edge = []
         for lane_id in table.lane_ids:
@@ -435,6 +438,7 @@ class PcbfController:
         # Counters every run reports (the audit keeps the safety figures).
         self.counters = {
             "vehicle_steps": 0,
+            "estimator_pairs_released": 0,
             "cav_steps": 0,
             "interventions": 0,
             "relaxed_steps": 0,
@@ -895,6 +899,8 @@ class PcbfController:
         pairs = self._pairs(snap)
         if self.estimate:
             self._update_estimator(snap.uid, snap.speed, snap.time_s)
+            if self.step_index % self._release_every == 0:
+                self._release_departed()
         alpha, partner_alpha = self._styles(snap, pairs)
         geo = pair_geometry(
             snap.centre,
@@ -1129,6 +1135,22 @@ class PcbfController:
                     true_alpha,
                 )
             )
+
+    def _release_departed(self) -> None:
+        """Free the estimator's pairs of vehicles not seen since before the last step (they left
+        the network, or teleport), so that its memory follows the vehicles on the network."""
+        seen = self.registry.seen_step[: len(self.registry.names)]
+        last = self.step_index - 1
+        gone = ((seen >= self._released_to) & (seen < last)).nonzero()[0]
+        self._released_to = last
+        if gone.size:
+            self.counters["estimator_pairs_released"] += self.estimator.release(gone)
+
+    def take_estimates(self) -> dict[str, Any]:
+        """The estimate updates logged since the last call, as columns; the log is emptied."""
+        table = self.estimates_table()
+        self.estimate_log = []
+        return table
 
     def estimates_table(self) -> dict[str, Any]:
         """All estimate updates so far as columns (observer/target as SUMO ids)."""

@@ -12,7 +12,7 @@ import os
 import re
 from pathlib import Path
 
-__all__ = ["ScenarioError", "SimulationError", "SumoPcbfError"]
+__all__ = ["ScenarioError", "SimulationError", "SumoPcbfError", "Terminated"]
 
 
 class SumoPcbfError(Exception):
@@ -50,3 +50,7 @@ class ScenarioError(SumoPcbfError, ValueError):
 
 class SimulationError(SumoPcbfError, RuntimeError):
     """A simulation could not run or went wrong (SUMO failed, an output could not be written, ...)."""
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM asked a long command (a sweep) to stop: handled like Ctrl-C, but exits 143."""

@@ -227,7 +227,9 @@ class StyleEstimator:
         self.config = config or EstimatorConfig()
         self._keys = np.zeros(0, dtype=np.int64)  # sorted pair keys
         self._key_slot = np.zeros(0, dtype=np.intp)  # slot of each sorted key
-        self._n = 0
+        self._n = 0  # slots handed out so far (the high-water mark; freed ones are reused first)
+        self._free = np.zeros(0, dtype=np.intp)  # released slots, reused before new ones
+        self._pairs_seen = 0
         self._partners_seen = 1
         self._alloc(max(capacity, 1))
 
@@ -276,8 +278,13 @@ class StyleEstimator:
 
     @property
     def n_pairs(self) -> int:
-        """Number of (observer, target) pairs seen so far."""
-        return self._n
+        """Number of (observer, target) pairs seen so far (released ones included)."""
+        return self._pairs_seen
+
+    @property
+    def n_active(self) -> int:
+        """Number of pairs holding a slot now (seen and not released)."""
+        return int(self._keys.size)
 
     def slots(self, observer: ArrayLike, target: ArrayLike) -> IntArray:
         """Slots of the given (observer, target) integer-id pairs, creating new ones as needed.
@@ -293,15 +300,19 @@ class StyleEstimator:
         if not np.all(found):
             new_keys, first = np.unique(keys[~found], return_index=True)
             n_new = new_keys.size
-            if self._n + n_new > self._cap:
+            reused = self._free[:n_new]
+            self._free = self._free[reused.size :]
+            fresh = n_new - reused.size
+            if self._n + fresh > self._cap:
                 cap = self._cap
-                while cap < self._n + n_new:
+                while cap < self._n + fresh:
                     cap *= 2
                 self._alloc(cap)
-            new_slots = np.arange(self._n, self._n + n_new)
+            new_slots = np.concatenate([reused, np.arange(self._n, self._n + fresh, dtype=np.intp)])
             self._observer[new_slots] = obs[~found][first]
             self._target[new_slots] = tgt[~found][first]
-            self._n += n_new
+            self._n += fresh
+            self._pairs_seen += n_new
             merged = np.concatenate([self._keys, new_keys])
             merged_slots = np.concatenate([self._key_slot, new_slots])
             order = np.argsort(merged, kind="stable")
@@ -309,8 +320,30 @@ class StyleEstimator:
             pos = np.searchsorted(self._keys, keys)
         return self._key_slot[pos]
 
+    def release(self, gone: ArrayLike) -> int:
+        """Free the slots of every pair whose observer or target id is in ``gone`` (vehicles that
+        left the network), for reuse by new pairs; returns how many were freed.
+
+        Memory then follows the pairs alive at once, not every pair of a long run. A released
+        pair that is seen again starts from scratch.
+        """
+        gone_ids = np.asarray(gone, dtype=np.int64).reshape(-1)
+        if not gone_ids.size or not self._keys.size:
+            return 0
+        slot = self._key_slot
+        drop = np.isin(self._observer[slot], gone_ids) | np.isin(self._target[slot], gone_ids)
+        if not drop.any():
+            return 0
+        freed = slot[drop]
+        self.forget(freed)
+        self._observer[freed] = -1
+        self._target[freed] = -1
+        self._keys, self._key_slot = self._keys[~drop], slot[~drop]
+        self._free = np.concatenate([self._free, np.sort(freed)])
+        return int(freed.size)
+
     def forget(self, slots: ArrayLike) -> None:
-        """Reset the given pairs (e.g. when a vehicle left the network); their slots stay valid."""
+        """Reset the given pairs to no data (their slots stay assigned to the same pairs)."""
         s = np.asarray(slots, dtype=np.intp)
         for name in ("R", "r", "theta", "h_ref", "n_used", "stable", "buf_n", "buf_pos", "since"):
             getattr(self, "_" + name)[s] = 0
@@ -646,7 +679,7 @@ class StyleEstimator:
         return np.where(self._established[s], cond, np.inf)
 
     def pairs(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-        """Observer and target ids of every slot, in slot order."""
+        """Observer and target ids of every slot, in slot order (-1 for a released slot)."""
         return self._observer[: self._n].copy(), self._target[: self._n].copy()
 
     @staticmethod

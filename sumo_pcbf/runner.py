@@ -7,8 +7,10 @@
 - ``estimates.parquet``: every update of a style estimate, with the true style of controlled targets,
 - ``sumo/``: the generated SUMO inputs and SUMO's own tripinfo, summary, collision and detector outputs.
 
-Trajectories are written in row groups while the run goes, so a run that fails leaves what it had
-done on disk; its ``summary.json`` then says ``"status": "failed"`` and why.
+Trajectories and estimates go to disk in part files while the run goes (at least every
+:data:`FLUSH_EVERY_S` of wall time), so a run that fails or is killed leaves what it had done on
+disk; ``summary.json`` says ``"running"`` from the start, and ``"failed"`` (and why) or
+``"interrupted"`` when the run ended so.
 """
 
 from __future__ import annotations
@@ -101,32 +103,98 @@ STOP_SIGNALS = ("SIGINT", "SIGTERM")
 
 @dataclass
 class RunResult:
-    """A finished run: the summary and the tables."""
+    """A finished run: the summary and the tables.
+
+    With an ``out_dir`` the tables are read from its Parquet files when first asked for, so that a
+    long run's trajectories never have to fit in memory; without one they are kept in memory.
+    """
 
     summary: dict[str, Any]
-    trajectories: pd.DataFrame | None
-    estimates: pd.DataFrame
     out_dir: Path | None
+    _trajectories: pd.DataFrame | None
+    _estimates: pd.DataFrame | None
+    _kept_trajectories: bool = True
+
+    @property
+    def trajectories(self) -> pd.DataFrame | None:
+        """One row per vehicle and kept step (None with ``output.trajectories = false``)."""
+        if self._trajectories is None and self._kept_trajectories and self.out_dir is not None:
+            path = self.out_dir / "trajectories.parquet"
+            self._trajectories = pd.read_parquet(path) if path.exists() else pd.DataFrame()
+        return self._trajectories if self._kept_trajectories else None
+
+    @property
+    def estimates(self) -> pd.DataFrame:
+        """Every update of a style estimate (see the module docstring)."""
+        if self._estimates is None:
+            assert self.out_dir is not None
+            self._estimates = pd.read_parquet(self.out_dir / "estimates.parquet")
+        return self._estimates
+
+
+class _PartWriter:
+    """A table written while the run goes, as complete Parquet files ``NAME.parts/part-NNNNN.parquet``.
+
+    What was flushed stays readable whatever happens to the process
+    (``pandas.read_parquet(".../NAME.parts")``). :meth:`close` (a run that ends: finished, failed or
+    interrupted) joins the parts into ``NAME.parquet`` one part at a time. Without a path the frames
+    are kept in memory instead.
+    """
+
+    def __init__(self, path: Path | None) -> None:
+        self.path = path
+        self.parts = None if path is None else path.with_name(path.stem + ".parts")
+        self.frames: list[pd.DataFrame] = []
+        self.written: list[Path] = []
+
+    def write(self, frame: pd.DataFrame) -> None:
+        if frame.empty:  # nothing to keep (and an empty text column has no Parquet type)
+            return
+        if self.parts is None:
+            self.frames.append(frame)
+            return
+        self.parts.mkdir(exist_ok=True)
+        part = self.parts / f"part-{len(self.written):05d}.parquet"
+        frame.to_parquet(part, index=False)
+        self.written.append(part)
+
+    def close(self, empty: dict[str, Any]) -> pd.DataFrame | None:
+        """Join the parts into the file (``empty``: the columns of a table without rows); returns
+        the table when it was kept in memory."""
+        if self.path is None:
+            return pd.concat(self.frames, ignore_index=True) if self.frames else pd.DataFrame(empty)
+        if not self.written:
+            pd.DataFrame(empty).to_parquet(self.path, index=False)
+            return None
+        import pyarrow.parquet as pq
+
+        with pq.ParquetWriter(self.path, pq.read_schema(self.written[0])) as writer:
+            for part in self.written:
+                writer.write_table(pq.read_table(part))
+        for part in self.written:
+            part.unlink()
+        self.parts.rmdir()
+        return None
 
 
 class _TrajectoryWriter:
-    """Collects trajectory rows and writes them as the run goes.
+    """Collects trajectory rows and hands them to a :class:`_PartWriter` in chunks (each
+    :data:`FLUSH_ROWS` rows, or :data:`FLUSH_EVERY_S` of wall time, whichever comes first)."""
 
-    Every flush (each :data:`FLUSH_ROWS` rows, or :data:`FLUSH_EVERY_S` of wall time) writes one
-    complete Parquet file ``trajectories.parts/part-NNNNN.parquet``, so what was flushed stays
-    readable whatever happens to the process (``pandas.read_parquet(".../trajectories.parts")``).
-    A run that ends (finished, failed or interrupted) joins the parts into ``trajectories.parquet``.
-    """
+    COLUMNS = (
+        "time_s", "id", "controlled", "edge", "lane", "lane_pos_m", "x_m", "y_m", "speed_mps",
+        "a_nominal_mps2", "a_applied_mps2", "status",
+    )  # fmt: skip
 
     def __init__(self, path: Path | None, keep: bool) -> None:
-        self.path = path
-        self.parts = None if path is None else path.with_name("trajectories.parts")
+        self.out = _PartWriter(path)
         self.keep = keep
         self.chunks: list[dict[str, Any]] = []
         self.rows = 0
-        self.frames: list[pd.DataFrame] = []
-        self.written: list[Path] = []
         self.last_flush = time.perf_counter()
+
+    def due(self) -> bool:
+        return self.rows >= FLUSH_ROWS or time.perf_counter() - self.last_flush > FLUSH_EVERY_S
 
     def add(self, rec: StepRecord, lane_ids: np.ndarray, lane_edge: np.ndarray) -> None:
         if not self.keep:
@@ -135,55 +203,53 @@ class _TrajectoryWriter:
         lane_ok = rec.lane >= 0
         lane_idx = np.where(lane_ok, rec.lane, 0)
         self.chunks.append(
-            {
-                "time_s": np.full(n, rec.time_s),
-                "id": np.asarray(rec.ids, dtype=object),
-                "controlled": rec.controlled,
-                "edge": np.where(lane_ok, lane_edge[lane_idx], ""),
-                "lane": np.where(lane_ok, lane_ids[lane_idx], ""),
-                "lane_pos_m": rec.lanepos,
-                "x_m": rec.front[:, 0],
-                "y_m": rec.front[:, 1],
-                "speed_mps": rec.speed,
-                "a_nominal_mps2": rec.a_nominal,
-                "a_applied_mps2": rec.a_command,
-                "status": rec.status,
-            }
+            dict(
+                zip(
+                    self.COLUMNS,
+                    (
+                        np.full(n, rec.time_s),
+                        np.asarray(rec.ids, dtype=object),
+                        rec.controlled,
+                        np.where(lane_ok, lane_edge[lane_idx], ""),
+                        np.where(lane_ok, lane_ids[lane_idx], ""),
+                        rec.lanepos,
+                        rec.front[:, 0],
+                        rec.front[:, 1],
+                        rec.speed,
+                        rec.a_nominal,
+                        rec.a_command,
+                        rec.status,
+                    ),
+                    strict=True,
+                )
+            )
         )
         self.rows += n
-        if self.rows >= FLUSH_ROWS or time.perf_counter() - self.last_flush > FLUSH_EVERY_S:
-            self.flush()
 
     def flush(self) -> None:
         self.last_flush = time.perf_counter()
         if not self.chunks:
             return
-        frame = pd.DataFrame({k: np.concatenate([c[k] for c in self.chunks]) for k in self.chunks[0]})
+        frame = pd.DataFrame({k: np.concatenate([c[k] for c in self.chunks]) for k in self.COLUMNS})
         frame["status"] = frame["status"].astype(np.int8)
         self.chunks, self.rows = [], 0
-        if frame.empty:  # steps without vehicles: no part (its empty text columns have no type)
-            return
-        self.frames.append(frame)
-        if self.parts is not None:
-            self.parts.mkdir(exist_ok=True)
-            part = self.parts / f"part-{len(self.written):05d}.parquet"
-            frame.to_parquet(part, index=False)
-            self.written.append(part)
+        self.out.write(frame)
 
     def close(self) -> pd.DataFrame | None:
         self.flush()
-        if self.path is not None and self.written:
-            import pyarrow.parquet as pq
-
-            with pq.ParquetWriter(self.path, pq.read_schema(self.written[0])) as writer:
-                for part in self.written:
-                    writer.write_table(pq.read_table(part))
-            for part in self.written:
-                part.unlink()
-            self.parts.rmdir()
         if not self.keep:
             return None
-        return pd.concat(self.frames, ignore_index=True) if self.frames else pd.DataFrame()
+        return self.out.close({k: [] for k in self.COLUMNS})
+
+
+def _converged_pairs(estimates: pd.DataFrame | Path) -> int:
+    """(observer, target) pairs whose last estimate update was converged (from the table or its
+    file: only three columns are read)."""
+    columns = ["observer", "target", "converged"]
+    table = estimates if isinstance(estimates, pd.DataFrame) else pd.read_parquet(estimates, columns=columns)
+    if not len(table):
+        return 0
+    return int(table.groupby(["observer", "target"])["converged"].last().sum())
 
 
 def _iter_xml(path: Path, tag: str):
@@ -389,6 +455,7 @@ def run(
     controller = PcbfController(scenario, table, geometry, seed, on_step=on_step, ballistic=inputs.ballistic)
     keep_traj = scenario.output.trajectories
     traj = _TrajectoryWriter(base / "trajectories.parquet" if out_dir is not None else None, keep_traj)
+    estimates_out = _PartWriter(base / "estimates.parquet" if out_dir is not None else None)
     lane_ids = np.asarray(table.lane_ids, dtype=object)
     digest = hashlib.sha256()
     n_steps = round(sim_cfg.duration_s / sim_cfg.step_length_s)
@@ -399,7 +466,8 @@ def run(
     status, error = "ok", None
     show = sys.stderr.isatty() if progress is None else progress
     stop: list[str] = []  # the signal that asked the run to stop, once one did
-    write_error: OSError | None = None
+    write_error: OSError | None = None  # the first write that failed (a full disk), and where
+    write_where: Path = base
     restore = _catch_stop_signals(stop) if handle_signals else {}
     try:
         sim = session.start()
@@ -417,6 +485,14 @@ def run(
             digest.update(rec.speed.tobytes())
             if k % every == 0:
                 traj.add(rec, lane_ids, controller.lane_edge)
+            if traj.due():
+                try:
+                    traj.flush()
+                    estimates_out.write(pd.DataFrame(controller.take_estimates()))
+                except OSError as exc:  # a full disk: stop here, keep what is on disk, say so
+                    write_error, write_where = exc, base
+                    status, error = "failed", f"cannot write to {base}: {exc.strerror or exc}"
+                    break
             if on_sim_step is not None:
                 on_sim_step(sim, k)
             sim.simulationStep()
@@ -442,10 +518,17 @@ def run(
     finally:
         _restore_signals(restore)
         session.close()
-        trajectories = traj.close()
-        estimates = pd.DataFrame(controller.estimates_table())
-        if out_dir is not None:
-            estimates.to_parquet(base / "estimates.parquet", index=False)
+        trajectories, estimates, converged = None, None, 0
+        try:
+            trajectories = traj.close()
+            estimates_out.write(pd.DataFrame(controller.take_estimates()))
+            estimates = estimates_out.close(controller.estimates_table())
+            converged = _converged_pairs(estimates if estimates is not None else base / "estimates.parquet")
+        except OSError as exc:
+            if write_error is None:
+                write_error, write_where = exc, base
+                status, error = "failed", f"cannot write to {base}: {exc.strerror or exc}"
+            estimates = pd.DataFrame(controller.estimates_table())
         c = controller.counters
         audit = controller.audit.finish(sim_cfg.begin_s + controller.step_index * sim_cfg.step_length_s)
         count_from = sim_cfg.begin_s + sim_cfg.warmup_s
@@ -490,9 +573,8 @@ def run(
             "lane_change_blocked_steps": c["lane_changes_blocked_steps"],
             "estimator_samples": c["estimator_samples"],
             "estimator_accepted": c["estimator_accepted"],
-            "estimates_converged": int(estimates.groupby(["observer", "target"])["converged"].last().sum())
-            if len(estimates)
-            else 0,
+            "estimates_converged": converged,
+            "estimator_pairs_released": c["estimator_pairs_released"],
             "throughput_veh_per_h": _json_number(
                 _throughput(inputs.detector_output, count_from, count_to)
                 if inputs.detector_output is not None
@@ -513,14 +595,16 @@ def run(
             try:
                 _write_json(base / "summary.json", summary)
             except OSError as exc:  # a full disk: say so below, unless the run failed already
-                write_error = exc
+                if write_error is None:
+                    write_error, write_where = exc, base / "summary.json"
         if tmp is not None:
             tmp.cleanup()
     if write_error is not None:
-        raise SimulationError(f"cannot write {base / 'summary.json'}: {write_error.strerror or write_error}")
+        raise SimulationError(f"cannot write to {write_where}: {write_error.strerror or write_error}")
     return RunResult(
         summary=summary,
-        trajectories=trajectories,
-        estimates=estimates,
         out_dir=None if out_dir is None else base,
+        _trajectories=trajectories,
+        _estimates=estimates,
+        _kept_trajectories=keep_traj,
     )

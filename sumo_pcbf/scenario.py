@@ -58,7 +58,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ._data import default_scenario_path
+from ._data import working_default_scenario
 from .errors import ScenarioError
 from .pcbf import validate_alpha
 from .sumo.sumocfg import OPTION_SYNONYMS, SumoConfig, read_sumocfg
@@ -1634,7 +1634,8 @@ def load_scenario(
     overrides: Sequence[str | tuple[str, object]] = (),
     sumocfg: str | os.PathLike[str] | None = None,
 ) -> Scenario:
-    """Read, override and validate a scenario file (``None``: the default, ``scenarios/onramp.toml``).
+    """Read, override and validate a scenario file (``None``: the default, ``scenarios/onramp.toml`` of
+    the working directory if there is one, else the shipped copy).
 
     ``overrides`` are ``"dotted.key=VALUE"`` strings (the command line's ``--set``), applied before
     validation. ``sumocfg`` is a SUMO configuration file relative to the working directory (the
@@ -1659,7 +1660,7 @@ def load_scenario(
     named_by_config = path is None and sumocfg is not None
     if path is None:
         try:
-            path = default_scenario_path()
+            path = working_default_scenario()
         except FileNotFoundError as error:
             raise ScenarioError(None, None, str(error)) from None
     file = Path(path)
@@ -1773,3 +1774,42 @@ def describe_scenario(scenario: Scenario) -> list[str]:
         f"{_count(len(control.styles), 'style')}"
     )
     return lines
+
+
+def init_folder(target: Path, force: bool = False) -> list[str]:
+    """``sumo-pcbf init``: copy the shipped default scenario, the network it references and the key
+    reference into ``target/scenarios/`` and ``target/networks/`` (the layout of a checkout, so the
+    scenario's relative ``net_file`` stays right), and return what to tell the user.
+
+    In ``target``, ``sumo-pcbf run`` and ``check`` then use ``scenarios/onramp.toml``. Existing files
+    are refused (:class:`ScenarioError`) unless ``force``; a folder that cannot be written is a
+    :class:`~sumo_pcbf.errors.SimulationError`.
+    """
+    import shutil
+
+    from ._data import default_scenario_path
+    from .errors import SimulationError
+
+    source = default_scenario_path()
+    net = load_scenario(source).network.net_file
+    copies = [
+        (source, target / "scenarios" / source.name),
+        (source.parent / "README.md", target / "scenarios" / "README.md"),
+        (net, target / "networks" / net.name),
+    ]
+    if not force:
+        for _, dst in copies:
+            if dst.exists():
+                raise ScenarioError(dst, None, "exists already: edit it, or use --force to overwrite")
+    try:
+        for src, dst in copies:
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(src, dst)
+    except OSError as error:
+        raise SimulationError(f"cannot write to {target}: {error.strerror or error}") from None
+    here = "" if target.resolve() == Path.cwd().resolve() else f"cd {target} && "
+    return [
+        f"wrote {copies[0][1]} (the scenario: edit it; {copies[1][1]} lists every key)",
+        f"wrote {copies[2][1]} (its network)",
+        f"next: {here}sumo-pcbf check && sumo-pcbf run   (both use scenarios/{source.name} there)",
+    ]

@@ -26,6 +26,13 @@ def scenario_file(tmp_path: Path, old: str = "", new: str = "", name: str = "s.t
     return path
 
 
+def one_line(err: str) -> str:
+    assert "Traceback" not in err
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert len(lines) == 1, err
+    return lines[0]
+
+
 def one_line_error(capsys) -> str:
     err = capsys.readouterr().err
     assert "Traceback" not in err
@@ -146,7 +153,7 @@ def test_check_with_sumocfg_says_what_it_took_from_it(tmp_path, capsys, monkeypa
     monkeypatch.chdir(tmp_path)  # --sumocfg is relative to the working directory
     assert main(["check", "--sumocfg", "cfg/my.sumocfg"]) == 0
     out = capsys.readouterr().out
-    assert "default scenario: ok" in out
+    assert "(the shipped default; `sumo-pcbf init` writes an editable copy)" in out and "ok (my," in out
     taken = next(line for line in out.splitlines() if line.strip().startswith("sumocfg"))
     assert "cfg/my.sumocfg" in taken and "onramp_2lane.net.xml" in taken
     assert "2 route files" in taken and "step length 0.2 s" in taken
@@ -227,3 +234,36 @@ def test_terminal_summary_warns_when_anything_unsafe_happened(tmp_path, capsys):
     assert len(warning) == 1 and "safe_set_violations" in warning[0]
     assert main(["run", "--out", str(tmp_path / "b"), *short]) == 0
     assert "WARNING" not in capsys.readouterr().out
+
+
+def test_init_writes_an_editable_copy_that_run_and_check_use_there(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(["init", "mine"]) == 0
+    out = capsys.readouterr().out
+    assert "wrote mine/scenarios/onramp.toml" in out and "cd mine && sumo-pcbf check" in out
+    for name in ("scenarios/onramp.toml", "scenarios/README.md", "networks/onramp_2lane.net.xml"):
+        assert (tmp_path / "mine" / name).is_file(), name
+    # A second init refuses to overwrite the user's edits.
+    assert main(["init", "mine"]) == 2
+    assert "exists already" in one_line(capsys.readouterr().err)
+    # In that folder, run and check use its scenario: an edit shows, with the path as the user knows it.
+    monkeypatch.chdir(tmp_path / "mine")
+    scenario = Path("scenarios/onramp.toml")
+    scenario.write_text(scenario.read_text().replace("penetration = 0.5", "penetration = 5.0"))
+    assert main(["check"]) == 2
+    err = one_line(capsys.readouterr().err)
+    assert err.startswith("sumo-pcbf: error: scenarios/onramp.toml: control.penetration:"), err
+    scenario.write_text(scenario.read_text().replace("penetration = 5.0", "penetration = 0.25"))
+    assert main(["check"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("scenario: scenarios/onramp.toml\n") and "penetration 0.25" in out
+    assert main(["init", "--force"]) == 0  # --force: back to the shipped copy
+    assert main(["check"]) == 0 and "penetration 0.5" in capsys.readouterr().out
+
+
+def test_usage_errors_are_one_line(capsys):
+    assert main(["check", "--set"]) == 2
+    line = one_line(capsys.readouterr().err)
+    assert "argument --set: expected one argument" in line and "sumo-pcbf check --help" in line
+    assert main(["nope"]) == 2
+    assert "invalid choice" in one_line(capsys.readouterr().err)

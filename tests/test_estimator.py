@@ -202,6 +202,49 @@ def test_forget_resets_a_pair():
     assert not est.established(s)[0] and est.samples_used(s)[0] == 0
 
 
+def test_release_frees_the_pairs_of_departed_vehicles_for_reuse():
+    est = StyleEstimator(EstimatorConfig(q=1), capacity=4)
+    kept, gone_obs, gone_tgt = est.slots([0, 1, 2], [9, 5, 1])
+    for h in np.linspace(100, 50, 10):
+        est.update([kept, gone_obs], [h, h], [0.3 * h, 0.5 * h])
+    theta_kept = est.theta([kept]).copy()
+    assert est.release([1]) == 2  # vehicle 1 observed one pair and was the target of another
+    assert est.n_active == 1 and est.n_pairs == 3
+    np.testing.assert_array_equal(est.theta([kept]), theta_kept)  # the others are untouched
+    # New pairs take the freed slots first: no growth; a released pair seen again starts afresh.
+    again, new = est.slots([1, 7], [5, 8])
+    assert {int(again), int(new)} == {int(gone_obs), int(gone_tgt)}
+    assert est.samples_used([again])[0] == 0 and not est.established([again])[0]
+    assert est.slots([0], [9])[0] == kept and est.n_pairs == 5 and est._cap == 4
+    assert est.release([42]) == 0
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.booleans(), st.lists(st.integers(0, 12), min_size=1, max_size=6)), max_size=30))
+def test_slots_after_any_sequence_of_requests_and_releases_match_a_dictionary(ops):
+    """Against a dict model: a live pair keeps its slot, live pairs never share one, and the slots
+    in use never exceed the most pairs alive at once."""
+    est = StyleEstimator(EstimatorConfig(q=1), capacity=2)
+    model: dict[tuple[int, int], int] = {}
+    most_alive = 0
+    for release, ids in ops:
+        if release:
+            est.release(ids)
+            model = {k: v for k, v in model.items() if k[0] not in ids and k[1] not in ids}
+        else:
+            obs, tgt = ids[::2], ids[1::2] + ids[:1] * (len(ids[::2]) - len(ids[1::2]))
+            got = est.slots(obs, tgt).tolist()
+            for key in zip(obs, tgt, strict=True):
+                slot = got[list(zip(obs, tgt, strict=True)).index(key)]
+                assert model.setdefault(key, slot) == slot
+        assert len(set(model.values())) == len(model) == est.n_active
+        most_alive = max(most_alive, len(model))
+        assert est._n <= max(most_alive, 0)
+        observer, target = est.pairs()
+        for (o, t), slot in model.items():
+            assert (observer[slot], target[slot]) == (o, t)
+
+
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [

@@ -1,5 +1,6 @@
 """A run stopped from outside keeps what it did: SIGINT / SIGTERM finish the step and the outputs,
-kill -9 leaves ``summary.json`` at ``"running"`` and the trajectory parts flushed so far readable."""
+kill -9 leaves ``summary.json`` at ``"running"`` and the trajectory and estimate parts flushed so far
+readable, a full disk ends the run with one line and keeps what was written."""
 
 from __future__ import annotations
 
@@ -19,9 +20,9 @@ pytestmark = pytest.mark.sumo
 CLI = Path(sys.executable).with_name("sumo-pcbf")
 
 
-def _start(out: Path) -> subprocess.Popen:
+def _start(out: Path, *extra: str) -> subprocess.Popen:
     """A long run (1 h simulated) of the default scenario through the command line."""
-    args = [str(CLI), "run", "--out", str(out), "--set", "simulation.duration_s=3600"]
+    args = [str(CLI), "run", "--out", str(out), "--set", "simulation.duration_s=3600", *extra]
     return subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
@@ -56,13 +57,49 @@ def test_sigint_and_sigterm_stop_the_run_and_keep_its_outputs(tmp_path, sig, cod
 
 def test_sigkill_leaves_running_status_and_readable_parts(tmp_path):
     out = tmp_path / "run"
-    proc = _start(out)
+    # Every leader is an estimation target too: estimates are updated often enough to be flushed.
+    proc = _start(out, "--set", 'estimator.targets="all"')
     _wait_until_running(proc, out)
     proc.send_signal(signal.SIGKILL)
     proc.communicate(timeout=60)
     assert json.loads((out / "summary.json").read_text())["status"] == "running"
     parts = pd.read_parquet(out / "trajectories.parts")
     assert len(parts) > 0 and {"time_s", "id", "speed_mps"} <= set(parts.columns)
+    estimates = pd.read_parquet(out / "estimates.parts")
+    assert len(estimates) > 0 and {"observer", "target", "converged", "alpha_1"} <= set(estimates.columns)
+    assert estimates.time_s.max() <= parts.time_s.max() + 2.0
+
+
+def test_a_full_disk_stops_the_run_with_one_line_and_keeps_what_was_written(tmp_path, monkeypatch, capsys):
+    """The third Parquet write fails with ENOSPC: exit 1, one line, the parts written before it and
+    ``summary.json`` (status failed, the reason) stay on disk."""
+    import errno
+
+    from sumo_pcbf import cli, runner
+
+    writes = []
+    original = pd.DataFrame.to_parquet
+
+    def to_parquet(frame, path, *args, **kwargs):
+        writes.append(path)
+        if len(writes) >= 3:
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        return original(frame, path, *args, **kwargs)
+
+    monkeypatch.setattr(pd.DataFrame, "to_parquet", to_parquet)
+    monkeypatch.setattr(runner, "FLUSH_EVERY_S", 0.0)  # flush every step
+    out = tmp_path / "run"
+    short = ["--set", "simulation.duration_s=20", "--set", "simulation.warmup_s=5"]
+    code = cli.main(["run", "--out", str(out), *short])
+    err = capsys.readouterr().err
+    assert code == 1, err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert "No space left on device" in err and str(out) in err
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "failed" and "No space left on device" in summary["error"]
+    # The two parts written before the failure, joined into the one file as at any end of a run.
+    kept = pd.read_parquet(out / "trajectories.parquet")
+    assert kept.time_s.nunique() == 2 and not (out / "trajectories.parts").exists()
 
 
 @pytest.mark.skipif(os.geteuid() == 0, reason="root can write into a read-only folder")

@@ -99,8 +99,24 @@ def test_quick_suite_writes_json_and_report(quick):
     assert {c["claim"] for c in saved["claims"]} == {c["claim"] for c in doc["claims"]}
     report = (out / "report.md").read_text()
     assert "| claim | paper | ours |" in report
-    for number in ("6.32e-06", "39.6 %", "10.1 %", "16.1 %"):
-        assert number in report
+    for claim in doc["claims"]:  # every row says what this run measured, next to the paper's value
+        assert f"| {claim['claim']} | {claim['paper']} | {claim['ours']} |" in report
+
+
+@pytest.mark.sumo
+def test_the_claims_table_follows_the_data(quick, tmp_path):
+    """Altered results give an altered table: the rows are generated, not printed whatever the data."""
+    import copy
+
+    from sumo_pcbf.experiments.paper_report import write_report
+
+    out, doc = quick
+    altered = copy.deepcopy(doc)
+    altered["claims"][0]["ours"] = "999 (altered)"
+    altered["claims"][0]["holds"] = not doc["claims"][0]["holds"]
+    report = write_report(altered, tmp_path).read_text()
+    assert "999 (altered)" in report and "999 (altered)" not in (out / "report.md").read_text()
+    assert report != (out / "report.md").read_text()
 
 
 @pytest.mark.sumo

@@ -620,7 +620,20 @@ def test_overrides_apply_to_the_default_scenario() -> None:
     scenario = load_scenario(None, ["control.controller=cbf", "control.cbf_gamma=1"])
     assert (scenario.control.controller, scenario.control.cbf_gamma) == ("cbf", 1.0)
     error = _error(None, ("control.penetration=7",))  # type: ignore[arg-type]
-    _assert_message(error, INSTALLED_DEFAULT, "control.penetration", "in --set control.penetration=7")
+    # The message names the default as the user knows it: scenarios/onramp.toml when run from here.
+    shown = _data.working_default_scenario()
+    _assert_message(error, shown, "control.penetration", "in --set control.penetration=7")
+
+
+def test_the_default_is_the_working_directorys_scenario_if_it_has_one(tmp_path, monkeypatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    assert _data.working_default_scenario() == _data.default_scenario_path()  # none here: shipped
+    assert load_scenario(None).source == INSTALLED_DEFAULT
+    local = tmp_path / "scenarios" / "onramp.toml"
+    local.parent.mkdir()
+    local.write_text(_adapted_text('name = "onramp"', 'name = "edited"'))
+    assert _data.working_default_scenario() == Path("scenarios/onramp.toml")
+    assert load_scenario(None).name == "edited"
 
 
 def test_overrides_append_entries_and_create_tables() -> None:

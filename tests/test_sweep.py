@@ -13,13 +13,13 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from sumo_pcbf import cli
 from sumo_pcbf.errors import ScenarioError
 from sumo_pcbf.experiments.study_report import summarize_points, write_report
 from sumo_pcbf.experiments.sweep import (
     RESULTS_FILE,
     RUNS_DIR,
     load_sweep,
-    main,
     parse_shard,
     run_sweep,
     select_shard,
@@ -48,6 +48,11 @@ def sweep_file(
 def records(out: Path) -> dict[str, tuple[int, bytes]]:
     """run file name -> (mtime in ns, content)."""
     return {p.name: (p.stat().st_mtime_ns, p.read_bytes()) for p in sorted((out / RUNS_DIR).glob("*.json"))}
+
+
+def sweep_main(argv: list[str]) -> int:
+    """``sumo-pcbf sweep ARGS``."""
+    return cli.main(["sweep", *argv])
 
 
 def one_line_error(capsys) -> str:
@@ -143,7 +148,7 @@ def test_a_bad_sweep_file_is_one_line_naming_file_and_key_and_runs_nothing(
 ):
     path = sweep_file(tmp_path, top, body)
     out = tmp_path / "out"
-    assert main([str(path), "--out", str(out)]) == 2
+    assert sweep_main([str(path), "--out", str(out)]) == 2
     line = one_line_error(capsys)
     assert f"{path}: {key}: " in line, line
     assert words in line, line
@@ -154,13 +159,13 @@ def test_a_bad_sweep_file_is_one_line_naming_file_and_key_and_runs_nothing(
 
 
 def test_bad_files_and_arguments_exit_2(tmp_path, capsys):
-    assert main([str(tmp_path / "none.toml"), "--out", str(tmp_path / "o")]) == 2
+    assert sweep_main([str(tmp_path / "none.toml"), "--out", str(tmp_path / "o")]) == 2
     assert "sweep file not found" in one_line_error(capsys)
     (tmp_path / "broken.toml").write_text("[grid\n")
-    assert main([str(tmp_path / "broken.toml"), "--dry-run"]) == 2
+    assert sweep_main([str(tmp_path / "broken.toml"), "--dry-run"]) == 2
     assert "invalid TOML" in one_line_error(capsys)
     (tmp_path / "nobase.toml").write_text('base = "nowhere.toml"\n')
-    assert main([str(tmp_path / "nobase.toml"), "--dry-run"]) == 2
+    assert sweep_main([str(tmp_path / "nobase.toml"), "--dry-run"]) == 2
     assert "base: base scenario not found" in one_line_error(capsys)
     path = sweep_file(tmp_path)
     for args, words in (
@@ -169,9 +174,9 @@ def test_bad_files_and_arguments_exit_2(tmp_path, capsys):
         (["--workers", "0"], "--workers"),
         (["--workers", "2", "--scheduler", "tcp://localhost:1"], "--workers"),
     ):
-        assert main([str(path), "--out", str(tmp_path / "o"), *args]) == 2
+        assert sweep_main([str(path), "--out", str(tmp_path / "o"), *args]) == 2
         assert words in one_line_error(capsys)
-    assert main([str(path), "--dry-run"]) == 0
+    assert sweep_main([str(path), "--dry-run"]) == 0
     assert "1 points x 1 seeds = 1 runs" in capsys.readouterr().out
 
 
@@ -270,7 +275,7 @@ def test_a_killed_sweep_resumes_without_redoing_finished_runs(tmp_path):
     )
     # Its own session: killing the group takes the sweep and its running worker (a job killed hard).
     proc = subprocess.Popen(
-        [sys.executable, "-m", "sumo_pcbf.experiments.sweep", str(path), "--out", str(out), "--workers", "1"],
+        [sys.executable, "-m", "sumo_pcbf", "sweep", str(path), "--out", str(out), "--workers", "1"],
         env=env,
         start_new_session=True,
         stdout=subprocess.DEVNULL,
@@ -368,7 +373,7 @@ def test_a_worker_that_cannot_start_or_load_the_scenario_is_a_machinery_error(tm
         sweep_module.execute_task(task)
     # Through the command line: exit 1, one line, nothing recorded.
     path = sweep_file(tmp_path)
-    assert main([str(path), "--out", str(tmp_path / "o")]) == 1
+    assert sweep_main([str(path), "--out", str(tmp_path / "o")]) == 1
     assert "the worker process did not start" in one_line_error(capsys)
     assert not list((tmp_path / "o" / RUNS_DIR).glob("*.json"))
 
@@ -385,7 +390,7 @@ def test_scheduler_without_dask_names_the_extra(tmp_path, monkeypatch, capsys):
 
     monkeypatch.setattr(builtins, "__import__", no_dask)
     path = sweep_file(tmp_path)
-    assert main([str(path), "--out", str(tmp_path / "o"), "--scheduler", "tcp://127.0.0.1:1"]) == 1
+    assert sweep_main([str(path), "--out", str(tmp_path / "o"), "--scheduler", "tcp://127.0.0.1:1"]) == 1
     assert 'pip install "sumo-pcbf[cluster]"' in one_line_error(capsys)
 
 
@@ -480,7 +485,6 @@ def test_report_layout_baseline_and_tables_from_a_results_table(tmp_path):
 
 
 def test_report_of_a_folder_without_results_is_a_usage_error(tmp_path, capsys):
-    from sumo_pcbf.experiments.study_report import main as report_main
 
-    assert report_main([str(tmp_path)]) == 2
+    assert cli.main(["report", str(tmp_path)]) == 2
     assert "no sweep results" in one_line_error(capsys)

@@ -22,7 +22,6 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -729,16 +728,3 @@ def report_command(args: argparse.Namespace) -> int:
     path = write_report(args.dir, plots=not args.no_plots)
     print(f"report: {path}")
     return 0
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m sumo_pcbf.experiments.study_report DIR``: ``sumo-pcbf report`` on its own."""
-    from ..cli import main as cli_main
-
-    return cli_main(["report", *(sys.argv[1:] if argv is None else argv)])
-
-
-if __name__ == "__main__":
-    from sumo_pcbf.experiments.study_report import main as _main
-
-    sys.exit(_main())

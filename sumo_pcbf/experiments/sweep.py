@@ -75,7 +75,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..errors import ScenarioError, SimulationError
+from ..errors import ScenarioError, SimulationError, Terminated
 
 __all__ = [
     "CLUSTER_HINT",
@@ -364,6 +364,8 @@ def load_sweep(path: str | os.PathLike[str]) -> Sweep:
     reader = _SweepFile(file)
     data = reader.read()
     folder = file.expanduser().resolve().parent
+    if not data:
+        raise reader.error(None, "empty sweep file: give at least one of base, set, grid, points")
     for key in data:
         if key not in SWEEP_KEYS:
             raise reader.error(key, f"unknown key{_suggest(key, SWEEP_KEYS)}")
@@ -425,9 +427,9 @@ def load_sweep(path: str | os.PathLike[str]) -> Sweep:
         if not base_path.is_file():
             raise reader.error("base", f"base scenario not found: {base_text}")
     else:
-        from .._data import default_scenario_path
+        from .._data import working_default_scenario
 
-        base_path = default_scenario_path()
+        base_path = working_default_scenario().resolve()  # workers run in other folders
 
     fixed_resolved = _resolve_paths(fixed, folder)
     if seeds is None:
@@ -678,7 +680,10 @@ def execute_task(task: Mapping[str, Any], processes: _Processes | None = None) -
         if result is not None and not timed_out:
             result["worker"] = worker
             return result
-        if not (result_path.parent / (result_path.name + ".started")).exists() and not timed_out:
+        started_run = (result_path.parent / (result_path.name + ".started")).exists()
+        # A worker that exited on its own before starting the run is the machinery (it cannot
+        # import the package, say); one killed by a signal (the OOM killer, a user) failed the run.
+        if not started_run and not timed_out and code >= 0:
             last = " ".join(tail.split())[-500:]
             raise SweepError(f"the worker process did not start ({_describe_exit(code)}): {last}")
         partial = None
@@ -1092,7 +1097,7 @@ class _TerminateAsInterrupt:
         if threading.current_thread() is threading.main_thread():
 
             def handler(signum, frame):
-                raise KeyboardInterrupt(f"signal {signum}")
+                raise Terminated(f"signal {signum}")
 
             self.previous = signal.signal(signal.SIGTERM, handler)
 
@@ -1165,17 +1170,3 @@ def sweep_command(args: argparse.Namespace) -> int:
         if len(failed) > 10:
             print(f"  ... and {len(failed) - 10} more (see the error column)", file=sys.stderr)
     return 0
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m sumo_pcbf.experiments.sweep``: the ``sumo-pcbf sweep`` command on its own."""
-    from ..cli import main as cli_main
-
-    return cli_main(["sweep", *(sys.argv[1:] if argv is None else argv)])
-
-
-if __name__ == "__main__":
-    # Re-import by name, so that functions handed to Dask live in the module, not in __main__.
-    from sumo_pcbf.experiments.sweep import main as _main
-
-    sys.exit(_main())
