@@ -78,6 +78,7 @@ REPO = Path(__file__).resolve().parents[1]
 
 STEP_S = 0.1
 SEED = 42
+TARGET_RATIO = 2.2  # pcbf (estimator on) against plain SUMO at the largest size, wall and CPU
 MAIN_LANES = 4
 UPSTREAM_M = 1000.0
 MAIN_VPH = 6000.0
@@ -178,6 +179,20 @@ class _SumoClock:
         self.module.simulationStep = self.original
 
 
+class _Turn:
+    """Takes turns with the other run of a pair (``--pair``): at every ``chunk``-th step of the window
+    the worker says so on one pipe and waits for its go on the other, so that the coordinator runs
+    the two simulations in alternation, each alone on the machine for ``chunk`` steps."""
+
+    def __init__(self, read_fd: int, write_fd: int, chunk: int) -> None:
+        self.read_fd, self.write_fd, self.chunk = read_fd, write_fd, chunk
+
+    def wait(self) -> None:
+        os.write(self.write_fd, b"r")
+        if os.read(self.read_fd, 1) != b"g":
+            raise SystemExit("bench_cosim: the coordinator went away")
+
+
 class _Window:
     """Per-step clocks and vehicle counts at steps k0 .. k0 + steps (inclusive).
 
@@ -185,21 +200,27 @@ class _Window:
     busy machine do not inflate) and the wall time spent in SUMO's ``simulationStep``.
     """
 
-    def __init__(self, k0: int, steps: int, clock: _SumoClock) -> None:
-        self.k0, self.steps, self.clock = k0, steps, clock
+    def __init__(self, k0: int, steps: int, clock: _SumoClock, turn: _Turn | None = None) -> None:
+        self.k0, self.steps, self.clock, self.turn = k0, steps, clock, turn
         self.wall = np.full(steps + 1, np.nan)
         self.cpu = np.full(steps + 1, np.nan)
         self.sumo = np.full(steps + 1, np.nan)
         self.n = np.zeros(steps + 1, dtype=np.int64)
         self.t_start = time.perf_counter()
+        self.paused_wall = self.paused_cpu = 0.0  # time spent waiting for the other run's turn
 
     def record(self, k: int, count_fn) -> None:
         i = k - self.k0
         if 0 <= i <= self.steps:
-            self.wall[i] = time.perf_counter()
-            self.cpu[i] = time.process_time()
+            self.wall[i] = time.perf_counter() - self.paused_wall
+            self.cpu[i] = time.process_time() - self.paused_cpu
             self.sumo[i] = self.clock.total
             self.n[i] = count_fn()
+            if self.turn is not None and i % self.turn.chunk == 0:
+                wall, cpu = time.perf_counter(), time.process_time()
+                self.turn.wait()
+                self.paused_wall += time.perf_counter() - wall
+                self.paused_cpu += time.process_time() - cpu
 
     def result(self) -> dict:
         wall_ms = np.diff(self.wall) * 1e3
@@ -314,6 +335,11 @@ def _replay_reads(sim) -> float:
     return best * 1e3
 
 
+def _turn(job: dict) -> _Turn | None:
+    pipes = job.get("turn")
+    return None if pipes is None else _Turn(pipes[0], pipes[1], job["chunk"])
+
+
 def worker_plain(job: dict) -> dict:
     """Plain SUMO: the runner's command, only simulationStep and a vehicle count per step."""
     from sumo_pcbf.scenario import load_scenario
@@ -365,7 +391,7 @@ def worker_plain(job: dict) -> dict:
                         return {"k_start": k}
                     sim.simulationStep()
                 return {"k_start": None}
-            window = _Window(job["k0"], job["steps"], clock)
+            window = _Window(job["k0"], job["steps"], clock, _turn(job))
             for k in range(job["n_steps"]):
                 window.record(k, count)
                 sim.simulationStep()
@@ -385,7 +411,7 @@ def worker_controlled(job: dict) -> dict:
     from sumo_pcbf.runner import run
 
     clock = _SumoClock(libsumo)  # the runner calls sim.simulationStep() on this module
-    window = _Window(job["k0"], job["steps"], clock)
+    window = _Window(job["k0"], job["steps"], clock, _turn(job))
     profile_steps = job.get("profile_steps", 0)
     # After the timed window: profile_steps steps with the part timers, then as many under cProfile.
     t_start = job["k0"] + job["steps"]
@@ -553,6 +579,59 @@ def run_job(job: dict, tmp: Path) -> dict:
     return out
 
 
+def run_pair(jobs: list[dict], tmp: Path, chunk: int) -> list[dict]:
+    """Run the jobs' simulations at once, then time their windows in alternation (see ``--pair``).
+
+    Both warm up side by side; from the window's first step on, the coordinator lets one run
+    ``chunk`` steps while the other waits, then the other, so that a slow patch of the machine
+    falls on both alike and their ratio holds even when single runs are not repeatable.
+    """
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (str(REPO), env.get("PYTHONPATH", "")) if p)
+    procs, pipes = [], []
+    for job in jobs:
+        to_child, from_parent = os.pipe()
+        from_child, to_parent = os.pipe()
+        path = tmp / f"result_{job['size']}_{job['kind']}.json"
+        spec = {**job, "result": str(path), "turn": [to_child, to_parent], "chunk": chunk}
+        proc = subprocess.Popen(
+            [sys.executable, str(Path(__file__).resolve()), "--worker", json.dumps(spec)],
+            env=env,
+            stdout=subprocess.DEVNULL,
+            pass_fds=(to_child, to_parent),
+        )
+        os.close(to_child)
+        os.close(to_parent)
+        procs.append((proc, path, time.perf_counter()))
+        pipes.append((from_child, from_parent))
+
+    def ready(k: int) -> bool:
+        return os.read(pipes[k][0], 1) == b"r"
+
+    alive = [ready(k) for k in range(len(jobs))]  # every run at the window's first step
+    boundaries = jobs[0]["steps"] // chunk
+    for _ in range(boundaries):
+        for k in range(len(jobs)):
+            if alive[k]:
+                os.write(pipes[k][1], b"g")
+                alive[k] = ready(k)
+    for k in range(len(jobs)):
+        if alive[k]:
+            os.write(pipes[k][1], b"g")  # past the window: run on (profile) and finish
+    out = []
+    for (proc, path, t0), (rfd, wfd) in zip(procs, pipes, strict=True):
+        code = proc.wait()
+        os.close(rfd)
+        os.close(wfd)
+        if code != 0 or not path.exists():
+            out.append({"error": f"worker exited with status {code}", "wall_s": time.perf_counter() - t0})
+            continue
+        res = json.loads(path.read_text())
+        res["wall_s"] = time.perf_counter() - t0
+        out.append(res)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[100, 500, 1000], help="vehicles in the net")
@@ -567,6 +646,14 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--no-profile", action="store_true", help="skip the cProfile of the largest size")
     parser.add_argument("--profile-steps", type=int, default=200, help="profiled steps after the window")
+    parser.add_argument(
+        "--pair",
+        type=int,
+        default=10,
+        metavar="CHUNK",
+        help="time plain SUMO and each controlled run in alternation, CHUNK steps at a time, after "
+        "warming them up side by side (default 10; 0: one run after the other)",
+    )
     parser.add_argument("--worker", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     _import_package()
@@ -624,12 +711,18 @@ def main(argv: list[str] | None = None) -> int:
                 f"{k0 + args.steps} (t = {k0 * STEP_S:.1f}..{(k0 + args.steps) * STEP_S:.1f} s)",
                 flush=True,
             )
-            results = {"plain": run_job({**job, "kind": "plain", "overrides": common}, tmp)}
+            plain_job = {**job, "kind": "plain", "overrides": common}
+            results = {} if args.pair else {"plain": run_job(plain_job, tmp)}
             for i, variant in enumerate(args.variants):
                 vjob = {**job, "kind": variant, "overrides": common + VARIANTS[variant]}
                 if i == 0 and size == profile_size:
                     vjob["profile_steps"] = args.profile_steps
-                results[variant] = run_job(vjob, tmp)
+                if args.pair:  # plain SUMO again beside each controlled run, in alternation
+                    plain, results[variant] = run_pair([plain_job, vjob], tmp, args.pair)
+                    results.setdefault("plain", plain)
+                    results[f"plain@{variant}"] = plain
+                else:
+                    results[variant] = run_job(vjob, tmp)
             for name, res in results.items():
                 if "error" in res:
                     print(f"  {name:<12} ERROR: {res['error']}", flush=True)
@@ -669,6 +762,7 @@ def main(argv: list[str] | None = None) -> int:
         cells = []
         for n in names:
             r, width = results[n], len(group[n])
+            plain = results.get(f"plain@{n}", results["plain"])  # its own pair's plain run
             if "error" in r or "error" in plain:
                 cells.append(f"{'error' if 'error' in r else '(no plain)':^{width}}")
                 continue
@@ -682,13 +776,15 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{size:>5} | " + " | ".join(cells))
     print(
         "(veh: mean vehicles in the network over the timed window; wall / cpu: mean wall / process CPU "
-        "ms per step; sumo: wall ms per step inside simulationStep; x: ratio to plain)"
+        "ms per step; sumo: wall ms per step inside simulationStep; x: ratio to plain, with --pair to the "
+        "plain run timed in alternation with it)"
     )
     if verdict is not None:
         size, ratio, ratio_cpu, n_c, n_p = verdict
-        state = "met" if ratio <= 2.5 else "NOT met"
+        state = "met" if max(ratio, ratio_cpu) <= TARGET_RATIO else "NOT met"
         print(
-            f"target pcbf <= 2.5x plain SUMO at {size} vehicles (100 % controlled): {ratio:.2f}x wall "
+            f"target pcbf <= {TARGET_RATIO}x plain SUMO at {size} vehicles (100 % controlled): "
+            f"{ratio:.2f}x wall "
             f"({ratio_cpu:.2f}x cpu) -> {state} (vehicles: pcbf {n_c:.0f}, plain {n_p:.0f})"
         )
     print(f"total {time.perf_counter() - t_all:.0f} s")

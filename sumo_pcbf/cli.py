@@ -26,9 +26,9 @@ def _error(message: str) -> None:
 
 
 def _demo(args: argparse.Namespace) -> int:
-    from .demo import run_demo
+    from .demo import demo_lines
 
-    print("\n".join(run_demo(dt=args.dt).lines()))
+    print("\n".join(demo_lines(dt=args.dt)))
     return EXIT_OK
 
 

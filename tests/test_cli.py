@@ -267,3 +267,31 @@ def test_usage_errors_are_one_line(capsys):
     assert "argument --set: expected one argument" in line and "sumo-pcbf check --help" in line
     assert main(["nope"]) == 2
     assert "invalid choice" in one_line(capsys.readouterr().err)
+
+
+def test_demo_shows_a_safe_follower_beside_one_that_cannot_brake_enough(capsys):
+    from sumo_pcbf.demo import run_demo
+
+    assert main(["demo"]) == 0
+    out = capsys.readouterr().out
+    able, limited = run_demo(a_min=-9.0), run_demo(a_min=-5.0)
+    assert able.safe_set_violations == 0 and limited.safe_set_violations > 0
+    assert f"safe-set violations  {limited.safe_set_violations:9d}" in out
+    assert "ignores braking limits" in " ".join(out.split())
+    assert able.alpha_estimated == pytest.approx(able.alpha_true, rel=1e-9) and able.estimate_converged
+
+
+def test_demo_explanation_follows_its_figures(monkeypatch):
+    """The sentence on why one follower leaves the safe set is printed only when the figures say so."""
+    import dataclasses
+
+    from sumo_pcbf import demo
+
+    real = demo.run_demo
+    monkeypatch.setattr(
+        demo,
+        "run_demo",
+        lambda dt, a_min: dataclasses.replace(real(dt=dt, a_min=a_min), safe_set_violations=0),
+    )
+    text = " ".join(demo.demo_lines())
+    assert "ignores braking limits" not in text and "Safe-set violations: 0 with braking down to -9" in text

@@ -55,7 +55,7 @@ def test_a_two_hour_run_keeps_its_safety_and_its_memory(tmp_path):
 
 
 def _study_copy(tmp_path: Path) -> Path:
-    """The shipped study (its grid, points and seeds) with 10 s runs after no warm-up."""
+    """The shipped study (its grid, points and seeds) with 10 s runs after 2 s of warm-up."""
     study = REPO / "scenarios" / "studies" / "onramp_throughput.toml"
     data = tomllib.loads(study.read_text())
     lines = [f"base = {json.dumps(str((study.parent / data['base']).resolve()))}", f"seeds = {data['seeds']}"]
@@ -95,8 +95,10 @@ def _cmdline(pid: int) -> str:
 
 def test_the_shipped_study_with_workers_killed_at_random_ends_with_every_run_once(tmp_path):
     path = _study_copy(tmp_path)
-    planned = [run.run_id for run in load_sweep(path).runs]
-    assert len(planned) == len(set(planned)) == 180
+    sweep = load_sweep(path)
+    planned = [run.run_id for run in sweep.runs]
+    # 180 runs; the 63 without takeover (sumo at any penetration, any controller at 0) are 9 simulations.
+    assert len(sweep.entries) == 180 and len(planned) == len(set(planned)) == 117
     out = tmp_path / "out"
     stop, killed = threading.Event(), []
     killer = threading.Thread(target=_kill_workers_at_random, args=(stop, killed))
@@ -108,12 +110,15 @@ def test_the_shipped_study_with_workers_killed_at_random_ends_with_every_run_onc
         killer.join()
     assert killed, "no worker was killed: the test did not test anything"
     failed = first[first["status"] != "ok"]
-    assert 0 < len(failed) <= len(killed)
+    assert 0 < failed["run_id"].nunique() <= len(killed)
     assert failed["error"].str.contains("killed by signal SIGKILL").all()
     # Run again with the failures retried: only they run, and the sweep is complete.
     second = run_sweep(path, out, workers=2, progress=False, retry_failed=True)
-    assert second.attrs["executed"] == len(failed) and second.attrs["skipped"] == 180 - len(failed)
-    assert sorted(second["run_id"]) == sorted(planned) and (second["status"] == "ok").all()
+    simulations_failed = failed["run_id"].nunique()
+    assert second.attrs["executed"] == simulations_failed
+    assert second.attrs["skipped"] == 117 - simulations_failed
+    assert len(second) == 180 and sorted(second["run_id"].unique()) == sorted(planned)
+    assert (second["status"] == "ok").all()
     records = sorted(p.stem for p in (out / RUNS_DIR).glob("*.json"))
     assert records == sorted(planned)  # one record per run, none twice
     assert (second["collisions"] == 0).all()
@@ -140,9 +145,9 @@ def test_a_sweep_stopped_by_sigterm_resumes_without_redoing_finished_runs(tmp_pa
     assert proc.returncode == 143, err
     assert "Traceback" not in err
     done = {p.name: p.read_bytes() for p in (out / RUNS_DIR).glob("*.json")}
-    assert 4 <= len(done) < 180
+    assert 4 <= len(done) < 117
     # Resume only a shard of it here, to keep the test short: finished runs are not run again.
     frame = run_sweep(path, out, workers=2, progress=False, shard="1/9")
-    assert frame.attrs["executed"] + frame.attrs["skipped"] == len(frame) == 20
+    assert frame.attrs["executed"] + frame.attrs["skipped"] == frame["run_id"].nunique() == 13
     for name, content in done.items():
         assert (out / RUNS_DIR / name).read_bytes() == content

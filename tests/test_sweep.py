@@ -195,11 +195,56 @@ def test_shards_cover_the_sweep_exactly_once(tmp_path):
             parse_shard(bad)
 
 
+def test_runs_without_takeover_are_one_simulation(tmp_path):
+    """controller sumo at any penetration and any controller at penetration 0 share one run id per
+    seed (whatever the controller's settings); controlled runs stay apart."""
+    grid = '[grid]\n"control.penetration" = [0.0, 0.5]\ncontrol.controller = ["sumo", "cbf", "pcbf"]'
+    sweep = load_sweep(sweep_file(tmp_path, "seeds = 2", grid + '\n"control.cbf_gamma" = [0.2, 0.7]'))
+    assert len(sweep.entries) == 2 * 3 * 2 * 2 and sweep.n_points == 12
+    by_key = {}
+    for e in sweep.entries:
+        takes_over = e.params["control.controller"] != "sumo" and e.params["control.penetration"] > 0
+        key = (e.seed, "none") if not takes_over else (e.seed, *sorted(e.params.items()))
+        by_key.setdefault(key, set()).add(e.run_id)
+    assert all(len(ids) == 1 for ids in by_key.values())
+    assert len(sweep.runs) == len(by_key) == 2 * (1 + 2 * 2)  # per seed: the shared one, cbf x2, pcbf x2
+    assert sweep.n_shared == len(sweep.entries) - len(sweep.runs)
+    assert [r.run_id for r in sweep.runs] == list(dict.fromkeys(e.run_id for e in sweep.entries))
+
+
 # --- Running (real SUMO, very short runs) ---------------------------------------------------------------
+@pytest.mark.sumo
+def test_a_shared_simulation_runs_once_and_stands_for_all_its_runs(tmp_path, capsys):
+    path = sweep_file(
+        tmp_path,
+        "seeds = 1",
+        '[grid]\n"control.penetration" = [0.0, 0.5]\ncontrol.controller = ["sumo", "cbf"]',
+    )
+    out = tmp_path / "out"
+    frame = run_sweep(path, out, workers=2, progress=False)
+    assert len(frame) == 4 and frame.attrs["executed"] == 2 and (frame["status"] == "ok").all()
+    assert frame["run_id"].nunique() == 2 and len(records(out)) == 2
+    shared = frame[~((frame["control.controller"] == "cbf") & (frame["control.penetration"] == 0.5))]
+    assert len(shared) == 3 and shared["trajectory_sha256"].nunique() == 1
+    # The premise: SUMO's own run at penetration 0.5 is the very simulation of cbf at penetration 0.
+    from sumo_pcbf.runner import run
+
+    short = ["simulation.duration_s=20", "simulation.warmup_s=5", "output.trajectories=false"]
+    a = run(BASE, seed=1, overrides=[*short, 'control.controller="sumo"', "control.penetration=0.5"])
+    b = run(BASE, seed=1, overrides=[*short, 'control.controller="cbf"', "control.penetration=0.0"])
+    assert a.summary["trajectory_sha256"] == b.summary["trajectory_sha256"]
+    assert a.summary["trajectory_sha256"] == shared["trajectory_sha256"].iloc[0]
+    write_report(out, plots=False)
+    report = " ".join((out / "report.md").read_text().split())
+    assert "2 of the 4 runs are the same simulation as another run" in report
+    assert cli.main(["sweep", str(path), "--dry-run"]) == 0
+    assert "4 runs, 2 simulations" in capsys.readouterr().out
+
+
 @pytest.mark.sumo
 def test_shards_run_into_one_folder_and_together_make_the_sweep(tmp_path):
     path = sweep_file(
-        tmp_path, "seeds = 2", '[grid]\n"control.penetration" = [0.0, 1.0]\n"control.controller" = ["sumo"]'
+        tmp_path, "seeds = 2", '[grid]\n"control.penetration" = [0.5, 1.0]\n"control.controller" = ["cbf"]'
     )
     out = tmp_path / "out"
     one = run_sweep(path, out, workers=2, shard="1/2", progress=False)

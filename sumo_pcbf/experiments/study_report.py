@@ -405,9 +405,19 @@ def _markdown(frame, points, layout: Layout, plots: Sequence[str]) -> str:
             else ""
         )
     )
+    simulations = frame.drop_duplicates("run_id")
+    shared = len(frame) - len(simulations)
+    if shared:
+        lines.append(
+            f"{shared} of the {len(frame)} runs are the same simulation as another run (no vehicle taken "
+            "over: controller `sumo`, or penetration 0, whatever the controller's settings): the "
+            f"{len(simulations)} distinct simulations ran once each, and a shared run's figures are its "
+            "simulation's."
+        )
     if "run_wall_s" in frame:
         lines.append(
-            f"Compute: {np.nansum(frame['run_wall_s'].astype(float)) / 60:.1f} min of run processes in total."
+            f"Compute: {np.nansum(simulations['run_wall_s'].astype(float)) / 60:.1f} min of run processes "
+            "in total."
         )
     lines += [
         "",

@@ -160,7 +160,10 @@ class Sweep:
         grid: ``[grid]``: dotted key -> values.
         points: ``[[points]]``: dotted key -> value, one dict per point.
         param_keys: The varied keys (grid and points), in order: the parameter columns.
-        runs: Every run, in plan order.
+        entries: Every (point, seed) of the plan, in order; entries that are the same simulation
+            (no vehicle taken over: controller ``sumo`` or penetration 0, whatever the other
+            settings) share one run id.
+        runs: The simulations to run: the first entry of each run id, in plan order.
     """
 
     file: Path
@@ -173,11 +176,17 @@ class Sweep:
     grid: dict[str, list[Any]]
     points: tuple[dict[str, Any], ...]
     param_keys: tuple[str, ...]
+    entries: tuple[SweepRun, ...]
     runs: tuple[SweepRun, ...]
 
     @property
     def n_points(self) -> int:
-        return len({run.point for run in self.runs})
+        return len({run.point for run in self.entries})
+
+    @property
+    def n_shared(self) -> int:
+        """Entries that are the same simulation as an earlier one (they run once)."""
+        return len(self.entries) - len(self.runs)
 
 
 def _canonical(value: Any) -> str:
@@ -345,6 +354,26 @@ def _fingerprint(value: Any, hashes: dict[Path, str]) -> Any:
     return value
 
 
+def _takes_over(scenario) -> bool:
+    """Whether the run hands any vehicle to the controller (else it is SUMO's own simulation)."""
+    control = scenario.control
+    return control.controller != "sumo" and (control.penetration > 0 or bool(control.vehicle_styles))
+
+
+# Sections that only matter for the vehicles a controller takes over.
+_CONTROL_SECTIONS = ("control", "nominal", "estimator", "adaptive")
+
+
+def _run_id(scenario, hashes: dict[Path, str]) -> str:
+    """The hash of what the run simulates: the whole scenario, or, for a run without takeover,
+    everything but the controller's settings (any such runs are the same simulation)."""
+    fingerprint = _fingerprint(scenario, hashes)
+    if not _takes_over(scenario):
+        fingerprint = {k: v for k, v in fingerprint.items() if k not in _CONTROL_SECTIONS}
+        fingerprint["control"] = "none: SUMO drives every vehicle"
+    return hashlib.sha256(_canonical(fingerprint).encode()).hexdigest()[:16]
+
+
 _SET_NOTE = " (in --set "
 
 
@@ -439,6 +468,7 @@ def load_sweep(path: str | os.PathLike[str]) -> Sweep:
             raise _blame(reader, error, {key: "set" for key, _ in fixed}, "base scenario") from None
 
     runs: list[SweepRun] = []
+    entries: list[SweepRun] = []
     hashes: dict[Path, str] = {}
     seen: dict[str, SweepRun] = {}
     combos = list(itertools.product(*grid.values())) if grid else [()]
@@ -460,13 +490,12 @@ def load_sweep(path: str | os.PathLike[str]) -> Sweep:
                     scenario = load_scenario(base_path, overrides)
                 except ScenarioError as error:
                     raise _blame(reader, error, sources, f"point {point_index}: {label}") from None
-                fingerprint = _fingerprint(scenario, hashes)
-                run_id = hashlib.sha256(_canonical(fingerprint).encode()).hexdigest()[:16]
+                run_id = _run_id(scenario, hashes)
                 flows = scenario.demand.flows
                 demand = float(sum(f.vehs_per_hour for f in flows)) if flows else math.nan
                 run = SweepRun(
                     run_id=run_id,
-                    index=len(runs),
+                    index=len(entries),
                     point=point_index,
                     seed=int(seed),
                     params=ordered,
@@ -474,15 +503,17 @@ def load_sweep(path: str | os.PathLike[str]) -> Sweep:
                     overrides=tuple(overrides),
                     demand_veh_per_h=demand,
                 )
-                if run_id in seen:
+                entries.append(run)
+                if run_id not in seen:
+                    seen[run_id] = run
+                    runs.append(run)
+                elif _takes_over(scenario):  # the file names one controlled run twice
                     other = seen[run_id]
                     raise reader.error(
                         "points" if points else "grid",
                         f"point {point_index} ({label}) is the same run as point {other.point} "
                         f"({other.label}), seed {seed}",
                     )
-                seen[run_id] = run
-                runs.append(run)
             point_index += 1
     return Sweep(
         file=file,
@@ -495,6 +526,7 @@ def load_sweep(path: str | os.PathLike[str]) -> Sweep:
         grid=grid,
         points=tuple(points),
         param_keys=param_keys,
+        entries=tuple(entries),
         runs=tuple(runs),
     )
 
@@ -538,13 +570,13 @@ def select_shard(runs: Sequence[SweepRun], shard: str | tuple[int, int] | None) 
     """The runs of shard ``I/N``: every N-th run of the plan, starting with the I-th (1-based).
 
     Round robin over the plan order spreads every kind of point over the shards; the N shards
-    together hold every run exactly once.
+    together hold every run (simulation) exactly once.
     """
     parsed = parse_shard(shard)
     if parsed is None:
         return list(runs)
     i, n = parsed
-    return [run for run in runs if run.index % n == i - 1]
+    return [run for k, run in enumerate(runs) if k % n == i - 1]
 
 
 # --- Running one run ---------------------------------------------------------------------------------
@@ -740,8 +772,9 @@ def _plan_data(sweep: Sweep) -> dict[str, Any]:
                 "demand_veh_per_h": run.demand_veh_per_h,
                 "params": run.params,
             }
-            for run in sweep.runs
+            for run in sweep.entries
         ],
+        "simulations": len(sweep.runs),
     }
 
 
@@ -1132,6 +1165,15 @@ def add_sweep_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _shared_note(sweep: Sweep) -> str:
+    if not sweep.n_shared:
+        return ""
+    return (
+        f", {len(sweep.runs)} simulations: {sweep.n_shared} runs without takeover (controller sumo "
+        "or penetration 0) are the same simulation as another and run once"
+    )
+
+
 def sweep_command(args: argparse.Namespace) -> int:
     """``sumo-pcbf sweep``: returns 0; raises ScenarioError (exit 2) or SweepError (exit 1)."""
     if args.dry_run:
@@ -1140,7 +1182,8 @@ def sweep_command(args: argparse.Namespace) -> int:
         selected = select_shard(sweep.runs, args.shard)
         print(
             f"{args.sweep}: ok ({sweep.name}: {sweep.n_points} points x {len(sweep.seeds)} seeds = "
-            f"{len(sweep.runs)} runs{f'; shard {args.shard}: {len(selected)} runs' if args.shard else ''})"
+            f"{len(sweep.entries)} runs{_shared_note(sweep)}"
+            f"{f'; shard {args.shard}: {len(selected)} simulations' if args.shard else ''})"
         )
         return 0
     out = args.out
@@ -1157,7 +1200,8 @@ def sweep_command(args: argparse.Namespace) -> int:
     )
     a = frame.attrs
     print(
-        f"{a['sweep']}: {len(frame)} runs ({a['executed']} run now, {a['skipped']} done before), "
+        f"{a['sweep']}: {len(frame)} runs, {frame['run_id'].nunique() if len(frame) else 0} simulations "
+        f"({a['executed']} run now, {a['skipped']} done before), "
         f"{a['failed']} failed; results in {a['results']}"
     )
     if a["failed"]:
