@@ -1,6 +1,7 @@
 """Benchmark of the SUMO-free core: P-CBF rows, the batched filter (exact, OSQP), the estimator.
 
-Run: ``python benchmarks/bench_core.py [--sizes 10 100 1000 10000] [--repeat 20]``
+Run: ``python benchmarks/bench_core.py [--sizes 10 100 1000 10000] [--repeat 20] [--json FILE]``
+(the README's table: ``--json docs/bench/core.json``, then ``python docs/readme_figures.py``)
 
 For N vehicles with 1-8 conflict rows each (uniformly drawn), it prints the median wall time per
 vehicle-step [us] of: building the rows, the exact filter, the OSQP filter (set up once, updated in
@@ -16,8 +17,10 @@ should be 0; random rows make some vehicles infeasible, ``infeas.``). Timings ar
 from __future__ import annotations
 
 import argparse
+import json
 import platform
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -108,6 +111,7 @@ def main() -> None:
     parser.add_argument("--sizes", type=int, nargs="+", default=[10, 100, 1000, 10000])
     parser.add_argument("--repeat", type=int, default=30)
     parser.add_argument("--osqp-repeat", type=int, default=5)
+    parser.add_argument("--json", metavar="FILE", help="also write the figures to FILE (JSON)")
     args = parser.parse_args()
     print(f"python {platform.python_version()}, numpy {np.__version__}, {platform.machine()}")
     print("us per vehicle-step (median); rows: 1-8 per vehicle")
@@ -117,8 +121,10 @@ def main() -> None:
         f"{'stat!=':>6} {'infeas.':>8}"
     )
     print(header)
+    results = []
     for n in args.sizes:
         r = bench(n, args.repeat, args.osqp_repeat)
+        results.append({"n": n, **r})
         print(
             f"{n:>6} {r['rows_per_vehicle']:>8.2f} {r['rows']:>7.3f} {r['exact']:>7.3f} "
             f"{r['est_learning']:>8.3f} {r['est_converged']:>8.3f} "
@@ -126,6 +132,10 @@ def main() -> None:
             f"{r['osqp']:>8.2f} {r['osqp'] / r['exact']:>8.0f} "
             f"{r['osqp_max_diff']:>10.1e} {r['status_mismatch']:>6.0f} {r['infeasible_share']:>8.1%}"
         )
+    if args.json:
+        machine = f"python {platform.python_version()}, numpy {np.__version__}, {platform.machine()}"
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps({"machine": machine, "sizes": results}, indent=1) + "\n")
 
 
 if __name__ == "__main__":

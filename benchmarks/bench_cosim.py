@@ -1,6 +1,7 @@
 """Benchmark of the co-simulation: wall time per SUMO step with the P-CBF controller vs plain SUMO.
 
-Run: ``python benchmarks/bench_cosim.py [--sizes 100 500 1000] [--steps 300] [--no-profile]``
+Run: ``python benchmarks/bench_cosim.py [--sizes 100 500 1000] [--steps 300] [--no-profile] [--json FILE]``
+(the README's table: ``--no-profile --json docs/bench/cosim.json``, then ``python docs/readme_figures.py``)
 (from a source checkout; ``PYTHONPATH=.`` is not needed, the script finds the package itself).
 ``--variants pcbf pcbf-noest bookkeeping`` adds a run with controller ``sumo``; ``--help`` lists all.
 
@@ -654,6 +655,7 @@ def main(argv: list[str] | None = None) -> int:
         help="time plain SUMO and each controlled run in alternation, CHUNK steps at a time, after "
         "warming them up side by side (default 10; 0: one run after the other)",
     )
+    parser.add_argument("--json", metavar="FILE", help="also write every run's figures to FILE (JSON)")
     parser.add_argument("--worker", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     _import_package()
@@ -788,6 +790,25 @@ def main(argv: list[str] | None = None) -> int:
             f"({ratio_cpu:.2f}x cpu) -> {state} (vehicles: pcbf {n_c:.0f}, plain {n_p:.0f})"
         )
     print(f"total {time.perf_counter() - t_all:.0f} s")
+    if args.json:
+        doc = {
+            "machine": f"{platform.python_implementation()} {platform.python_version()}, "
+            f"{os.cpu_count()} CPUs, {platform.machine()}",
+            "step_s": STEP_S,
+            "steps": args.steps,
+            "pair_chunk": args.pair,
+            "variants": list(args.variants),
+            "target_ratio": TARGET_RATIO,
+            "sizes": [
+                {
+                    "size": size,
+                    "runs": {k: {f: v for f, v in r.items() if f != "profile"} for k, r in res.items()},
+                }
+                for size, res in rows
+            ],
+        }
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(doc, indent=1) + "\n")
     if profile_text:
         print(f"\n[{profile_size}] {profile_text}", file=sys.stderr)
     return 0

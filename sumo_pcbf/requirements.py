@@ -60,8 +60,16 @@ def parse_requirement(text: str) -> Requirement:
     """Parse ``NAME OP NUMBER`` or raise :class:`RequirementError` saying what is wrong."""
     m = _PATTERN.match(text)
     if not m:
+        # A bare name is what the shell leaves of an unquoted NAME>=NUMBER (it reads > as a redirection).
+        shell = (
+            f"; quote it, e.g. --require '{text.strip()}>=1800' (unquoted, the shell takes < and > as "
+            "redirections)"
+            if re.fullmatch(r"\s*[A-Za-z_][A-Za-z0-9_]*\s*", text)
+            else ""
+        )
         raise RequirementError(
-            f"--require {text!r}: expected NAME OP NUMBER with OP one of {' '.join(_OPS)}, e.g. collisions==0"
+            f"--require {text!r}: expected NAME OP NUMBER with OP one of {' '.join(_OPS)}, "
+            f"e.g. collisions==0{shell}"
         )
     return Requirement(text=text.strip(), name=m.group(1), op=m.group(2), value=float(m.group(3)))
 

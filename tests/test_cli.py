@@ -295,3 +295,18 @@ def test_demo_explanation_follows_its_figures(monkeypatch):
     )
     text = " ".join(demo.demo_lines())
     assert "ignores braking limits" not in text and "Safe-set violations: 0 with braking down to -9" in text
+
+
+def test_an_unquoted_requirement_gets_a_hint_about_quoting(tmp_path, capsys, monkeypatch):
+    """bash turns --require throughput_veh_per_h>=1800 into the bare name (and a file '=1800')."""
+    import subprocess
+    import sys
+
+    monkeypatch.chdir(tmp_path)
+    cli = Path(sys.executable).with_name("sumo-pcbf")
+    done = subprocess.run(
+        f"{cli} run --require throughput_veh_per_h>=1800", shell=True, capture_output=True, text=True
+    )
+    assert done.returncode == 2
+    line = one_line(done.stderr)
+    assert "quote it" in line and "'throughput_veh_per_h>=1800'" in line

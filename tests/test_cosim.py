@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from invariants import Checks, LoopInvariants
+from invariants import Checks
 
 from sumo_pcbf.runner import SUMMARY_KEYS, run
 
@@ -107,18 +107,19 @@ def test_step_listener_in_a_plain_traci_loop(tmp_path):
                  "--collision.action", "warn", "--collision.check-junctions", "true",
                  "--collision.mingap-factor", "0"])  # fmt: skip
     try:
-        inv = LoopInvariants()
-        listener = PcbfStepListener(scenario, on_step=inv)
+        checks = Checks()
+        listener = PcbfStepListener(scenario, on_step=checks.on_step)
         traci.addStepListener(listener)
         collisions = 0
-        for _ in range(600):
+        for k in range(600):
             traci.simulationStep()
             collisions += traci.simulation.getCollidingVehiclesNumber()
+            checks.on_sim_step(traci, k)  # SUMO's own positions, every pair
     finally:
         traci.close()
     assert listener.records == 600
-    assert inv.cav_steps > 200 and inv.checked_accel > 200
-    assert collisions == 0
+    assert checks.loop.cav_steps > 200 and checks.loop.checked_accel > 200
+    assert collisions == 0 and checks.sumo.violations == 0 and checks.sumo.pair_checks > 1000
 
 
 def test_estimates_of_controlled_targets_recover_their_true_style():
@@ -177,15 +178,18 @@ def test_step_listener_on_a_users_sumocfg_follows_its_ballistic_update():
     config = "networks/real/i24_nashville/i24_nashville.sumocfg"
     traci.start([sumolib.checkBinary("sumo"), "-c", config, "--end", "60", "--no-step-log", "true"])
     try:
-        inv = LoopInvariants(dt=0.4)
-        listener = PcbfStepListener(load_scenario(None, sumocfg=config), on_step=inv)
+        checks = Checks(dt=0.4)
+        listener = PcbfStepListener(load_scenario(None, sumocfg=config), on_step=checks.on_step)
         traci.addStepListener(listener)
-        collisions = 0
+        collisions, k = 0, 0
         while traci.simulation.getMinExpectedNumber() > 0 and traci.simulation.getTime() < 60:
             traci.simulationStep()
             collisions += traci.simulation.getCollidingVehiclesNumber()
+            checks.on_sim_step(traci, k)
+            k += 1
     finally:
         traci.close()
     assert listener.controller.ballistic and listener.controller.dt == 0.4
+    inv = checks.loop
     assert listener.records >= 140 and inv.cav_steps > 100 and inv.checked_accel > 100
-    assert collisions == 0
+    assert collisions == 0 and checks.sumo.violations == 0
