@@ -67,8 +67,7 @@ def fresh_copy(tmp_path_factory) -> Path:
             target = dest / name.decode()
             target.parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(src, target)
-    (dest / ".venv").mkdir()
-    (dest / ".venv" / "bin").symlink_to(VENV_BIN)
+    (dest / ".venv").symlink_to(VENV_BIN.parent)  # with its pyvenv.cfg: python finds the venv
     return dest
 
 
@@ -93,9 +92,15 @@ def test_every_readme_command_runs_as_written(fresh_copy):
     for number, command in readme_shell_lines():
         if _is_usage(command):
             words = command.split("#", 1)[0].split()
-            sub = words[1] if len(words) > 1 and not words[1].startswith(("-", "[")) else None
-            if sub is None or not words[0].endswith("sumo-pcbf"):
+            # The subcommand, and its own subcommand where it has one (``network build``).
+            subs = []
+            for word in words[1:3]:
+                if not re.fullmatch(r"[a-z]+", word):
+                    break
+                subs.append(word)
+            if not subs or not words[0].endswith("sumo-pcbf"):
                 continue
+            sub = " ".join(subs)
             helped = _run(f".venv/bin/sumo-pcbf {sub} --help", fresh_copy)
             if helped.returncode != 0:
                 message = f"`sumo-pcbf {sub} --help` failed: {helped.stderr[-300:]}"
