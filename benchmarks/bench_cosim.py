@@ -19,6 +19,9 @@ allows one simulation per process), one after the other:
 - ``pcbf-noest``: the same with ``estimator.enabled=false``;
 - ``bookkeeping`` (only on request): controller ``sumo``, i.e. the runner and the controller's
   per-step reading and bookkeeping without a takeover. This is not plain SUMO.
+- ``reads``: plain SUMO plus the controller's per-vehicle reads (lane, speed,
+  lane position, position and angle of every vehicle, through :func:`sumo_pcbf.sumo.observe.read_motion`),
+  no controller: the floor of a Python loop that reads what the controller needs.
 
 What is timed. Every step of a window of ``--steps`` steps after an untimed warm-up: wall time
 (``perf_counter``) from one ``on_sim_step`` callback to the next (for the controlled runs that is
@@ -102,6 +105,9 @@ VARIANTS = {
         "estimator.enabled=false",
     ],
     "bookkeeping": ["control.penetration=1.0", 'control.controller="sumo"'],
+    # Plain SUMO plus the controller's per-vehicle reads (lane, speed, lane position, position,
+    # angle of every vehicle), nothing else: the floor a Python loop over libsumo cannot go below.
+    "reads": [],
 }
 
 
@@ -393,8 +399,15 @@ def worker_plain(job: dict) -> dict:
                     sim.simulationStep()
                 return {"k_start": None}
             window = _Window(job["k0"], job["steps"], clock, _turn(job))
+            reads = job["kind"] == "reads"
+            if reads:
+                from sumo_pcbf.sumo.observe import fast, read_motion
             for k in range(job["n_steps"]):
                 window.record(k, count)
+                if reads:
+                    ids = list(sim.vehicle.getIDList())
+                    list(map(fast(sim, "vehicle", "getLaneID"), ids))
+                    read_motion(sim, ids)
                 sim.simulationStep()
                 count()
         finally:
@@ -642,7 +655,7 @@ def main(argv: list[str] | None = None) -> int:
         "--variants",
         nargs="+",
         choices=list(VARIANTS),
-        default=["pcbf", "pcbf-noest"],
+        default=["pcbf", "pcbf-noest", "reads"],
         help="controlled runs per size (the first one is profiled)",
     )
     parser.add_argument("--no-profile", action="store_true", help="skip the cProfile of the largest size")
@@ -662,7 +675,8 @@ def main(argv: list[str] | None = None) -> int:
 
     if args.worker:
         job = json.loads(args.worker)
-        out = worker_plain(job) if job["kind"] in ("plain", "calibrate") else worker_controlled(job)
+        plain_kinds = ("plain", "calibrate", "reads")
+        out = worker_plain(job) if job["kind"] in plain_kinds else worker_controlled(job)
         Path(job["result"]).write_text(json.dumps(out))
         return 0
 

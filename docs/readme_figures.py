@@ -168,7 +168,8 @@ def bench_cosim() -> list[str]:
     doc = _load_json(DOCS / "bench" / "cosim.json")
     paired = doc.get("pair_chunk") or 0
     how = (
-        f"plain SUMO and each P-CBF run timed in alternation, {paired} steps at a time"
+        f"each run timed in alternation with a plain SUMO run, {paired} steps at a time, and its "
+        "ratio taken to that run (the plain column: the one beside the estimator-on run)"
         if paired
         else "one run after the other"
     )
@@ -176,8 +177,9 @@ def bench_cosim() -> list[str]:
         f"({doc['machine']}; {doc['steps']} timed steps of {doc['step_s']} s, {how}; ms per step, wall "
         "(CPU); vehicles: mean count over the window)",
         "",
-        "| vehicles | plain SUMO | P-CBF, estimator on | ratio | P-CBF, estimator off | ratio |",
-        "|---:|---:|---:|---:|---:|---:|",
+        "| vehicles | plain SUMO | plain SUMO + the controller's reads | ratio "
+        "| P-CBF, estimator on | ratio | P-CBF, estimator off | ratio |",
+        "|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for size in doc["sizes"]:
         runs = size["runs"]
@@ -185,7 +187,7 @@ def bench_cosim() -> list[str]:
         plain0 = runs.get("plain@pcbf", runs["plain"])
         cells.append(f"{plain0['n_mean']:.0f}")
         cells.append(f"{plain0['ms_mean']:.2f} ({plain0['cpu_ms']:.2f})")
-        for variant in ("pcbf", "pcbf-noest"):
+        for variant in ("reads", "pcbf", "pcbf-noest"):
             r, plain = runs.get(variant), runs.get(f"plain@{variant}", runs["plain"])
             if r is None or "error" in r:
                 cells += ["-", "-"]
