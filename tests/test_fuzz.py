@@ -8,8 +8,6 @@ No simulation runs here: every input is refused or accepted before SUMO starts.
 
 from __future__ import annotations
 
-import json
-import math
 import os
 import re
 import tomllib
@@ -20,6 +18,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from sumo_pcbf import cli
+from sumo_pcbf.experiments.sweep import toml_literal
 
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT = REPO / "scenarios" / "onramp.toml"
@@ -32,31 +31,9 @@ FUZZ = settings(
 )
 
 
-# --- a TOML writer for the generated documents -------------------------------------------------
+# --- a TOML writer for the generated documents: the package's own literal writer --------------
 def _literal(value) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
-        if math.isnan(value):
-            return "nan"
-        if math.isinf(value):
-            return "inf" if value > 0 else "-inf"
-        return repr(value)
-    if isinstance(value, str):
-        return _string(value)
-    if isinstance(value, list):
-        return "[" + ", ".join(_literal(v) for v in value) + "]"
-    if isinstance(value, dict):
-        return "{" + ", ".join(f"{_string(k)} = {_literal(v)}" for k, v in value.items()) + "}"
-    raise TypeError(type(value))
-
-
-def _string(text: str) -> str:
-    """A TOML basic string: JSON's escapes, non-ASCII kept as it is (JSON's surrogate-pair escapes
-    are not TOML), and DEL escaped (TOML forbids it raw)."""
-    return json.dumps(text, ensure_ascii=False).replace("\x7f", "\\u007f")
+    return toml_literal(value)
 
 
 def to_toml(doc: dict) -> str:
@@ -68,7 +45,7 @@ def to_toml(doc: dict) -> str:
             for key, sub in value.items():
                 emit([*prefix, key], sub)
         else:
-            lines.append(".".join(_string(k) for k in prefix) + " = " + _literal(value))
+            lines.append(".".join(toml_literal(str(k)) for k in prefix) + " = " + _literal(value))
 
     for key, value in doc.items():
         emit([key], value)

@@ -40,16 +40,21 @@ and the key, e.g. ``s.toml: grid.control.penetration: must be in [0, 1], got 1.5
 - ``runs/<run_id>.json``: one file per finished run: parameters, ``status`` (``ok``/``failed``),
   ``error``, the run's summary (:func:`sumo_pcbf.runner.run`, without ``scenario_config``), the
   ``--set`` list that reproduces it, and where and how long it ran;
-- ``results.parquet``: one row per finished run (:func:`collect_results`).
+- ``results.parquet``: one row per run of the plan whose simulation finished (:func:`collect_results`).
 
 The run id is a hash of the run's full scenario (base, overrides and seed, with the network and
 route files by content), so a sweep that was interrupted or edited resumes by skipping the runs
-that are done, and rerunning a finished sweep runs nothing. Each run is its own process
+that are done, and rerunning a finished sweep runs nothing. A run that takes over no vehicle
+(controller ``sumo``, or penetration 0) is SUMO's own simulation whatever the controller's
+settings: its id leaves those out, so all such runs of a seed share one id, run once, and stand for
+each other in ``results.parquet`` (one row per run of the plan; ``Sweep.runs`` holds the
+simulations, ``Sweep.entries`` every run). Each run is its own process
 (``python -m sumo_pcbf.experiments.sweep_worker``): a run that fails, crashes SUMO or passes
 ``timeout_s`` is recorded as failed and the sweep goes on. Locally, ``workers`` such processes run
 at once (default: every core); with ``scheduler`` the runs are tasks on an existing Dask
 distributed cluster, each task again running its simulation in a subprocess of the Dask worker.
-``shard="I/N"`` runs every N-th run of the plan starting at the I-th (I = 1..N), for job arrays.
+``shard="I/N"`` runs every N-th simulation of the plan starting at the I-th (I = 1..N), for job
+arrays.
 """
 
 from __future__ import annotations
@@ -193,6 +198,12 @@ def _canonical(value: Any) -> str:
     return json.dumps(value, sort_keys=True, separators=(",", ":"), default=str)
 
 
+def _toml_string(text: str) -> str:
+    """A TOML basic string: JSON's escapes with non-ASCII kept as it is (JSON's surrogate-pair
+    escapes of characters beyond U+FFFF are not TOML) and DEL escaped (TOML forbids it raw)."""
+    return json.dumps(text, ensure_ascii=False).replace("\x7f", "\\u007f")
+
+
 def toml_literal(value: Any) -> str:
     """``value`` as a TOML literal, as ``--set`` reads it back."""
     if isinstance(value, bool):
@@ -206,11 +217,11 @@ def toml_literal(value: Any) -> str:
             return "inf" if value > 0 else "-inf"
         return repr(value)
     if isinstance(value, str):
-        return json.dumps(value, ensure_ascii=False)
+        return _toml_string(value)
     if isinstance(value, list | tuple):
         return "[" + ", ".join(toml_literal(item) for item in value) + "]"
     if isinstance(value, Mapping):
-        items = (f"{json.dumps(str(key))} = {toml_literal(item)}" for key, item in value.items())
+        items = (f"{_toml_string(str(key))} = {toml_literal(item)}" for key, item in value.items())
         return "{ " + ", ".join(items) + " }"
     raise TypeError(f"no TOML literal for {value!r}")
 
