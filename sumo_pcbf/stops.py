@@ -49,7 +49,8 @@ def stop_accel_bound(
         # Closer than v dt / 2: only stopping within this step (covering v^2 / (2 |a|)) is left.
         d = np.maximum(np.asarray(dist, dtype=np.float64), 0.0)
         within = v * dt > 2.0 * d
-        with np.errstate(divide="ignore", invalid="ignore"):
+        # Both branches are evaluated: at d = 0 (or a tiny d) the unused one divides by zero.
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             mid_step = np.where(d > 0, -(v * v) / (2.0 * d), np.where(v > 0, -np.inf, 0.0))
         bound = np.where(within, mid_step, bound)
     return bound
