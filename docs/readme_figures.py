@@ -57,9 +57,15 @@ def default_run() -> list[str]:
 
 
 def real_networks() -> list[str]:
-    """The table of ``docs/real/table.md``."""
-    text = (DOCS / "real" / "table.md").read_text().splitlines()
-    return [line for line in text if line.startswith("|")]
+    """The first table of ``docs/real/table.md`` (per network and penetration; the file goes on with
+    every run)."""
+    lines: list[str] = []
+    for line in (DOCS / "real" / "table.md").read_text().splitlines():
+        if line.startswith("|"):
+            lines.append(line)
+        elif lines:
+            break
+    return lines
 
 
 def paper_claims() -> list[str]:
