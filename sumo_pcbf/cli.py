@@ -9,6 +9,7 @@ missed a ``--require``; 130 / 143 a run stopped by SIGINT / SIGTERM (its outputs
 from __future__ import annotations
 
 import argparse
+import os
 import signal
 import sys
 from collections.abc import Sequence
@@ -299,6 +300,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SumoPcbfError as exc:
         _error(str(exc))
         return EXIT_USAGE
+    except BrokenPipeError:
+        # The reader went away (``sumo-pcbf check | head``): not an error; say nothing more.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 128 + int(signal.SIGPIPE)
     except Terminated:
         _error("terminated by SIGTERM; run the same command again to resume a sweep")
         return 128 + int(signal.SIGTERM)

@@ -310,3 +310,16 @@ def test_an_unquoted_requirement_gets_a_hint_about_quoting(tmp_path, capsys, mon
     assert done.returncode == 2
     line = one_line(done.stderr)
     assert "quote it" in line and "'throughput_veh_per_h>=1800'" in line
+
+
+def test_output_into_a_closed_pipe_is_not_a_traceback():
+    """``sumo-pcbf check | head -1``: the reader closes the pipe; the command stops quietly."""
+    import subprocess
+    import sys
+
+    cli = Path(sys.executable).with_name("sumo-pcbf")
+    done = subprocess.run(
+        ["bash", "-c", f"{cli} check | head -1; exit ${{PIPESTATUS[0]}}"], capture_output=True, text=True
+    )
+    assert done.stdout.startswith("scenario: ") and "Traceback" not in done.stderr, done.stderr
+    assert done.returncode in (0, 141)
