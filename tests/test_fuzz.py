@@ -183,10 +183,12 @@ def test_mutated_scenario_files_exit_0_or_2_with_one_line_naming_file_and_key(tm
     code, line = _check(capsys, "check", str(path))
     if code == 2:
         assert str(path) in line, line
-        if len(blamed) == 1:  # one key at fault: the message names it, or a table it is in
+        if len(blamed) == 1:  # one key at fault: the message names it
             path = blamed[0]
             names = [_dotted(path[:k]) for k in range(len(path), 0, -1)]
-            assert any(f"{name}:" in line or f"{name} " in line for name in names), (names, line)
+            # The key itself, a table it is in, or an entry of it (``route[0]`` of a bad ``route``).
+            ends = (":", " ", "[", ".")
+            assert any(f"{name}{end}" in line for name in names for end in ends), (names, line)
 
 
 @FUZZ
