@@ -155,11 +155,11 @@ def test_both_filter_backends_drive_the_default_scenario_alike():
     runs = {}
     for backend in ("exact", "osqp"):
         steps = []
-        overrides = [f'control.backend="{backend}"', "simulation.duration_s=120", "output.trajectories=false"]
+        overrides = [f'control.backend="{backend}"', "output.trajectories=false"]  # the whole 300 s
         s = run(None, overrides=overrides, on_step=lambda rec, steps=steps: steps.append(rec)).summary
         runs[backend] = (steps, s)
     (exact, s_exact), (osqp, s_osqp) = runs["exact"], runs["osqp"]
-    assert len(exact) == len(osqp) == 1200
+    assert len(exact) == len(osqp) == 3000
     assert s_exact["infeasible_steps"] == s_osqp["infeasible_steps"] > 0  # the policy was exercised
     for a, b in zip(exact, osqp, strict=True):
         assert a.ids == b.ids
