@@ -83,8 +83,20 @@ LANE_END_MARGIN_M = 1.0  # [m] stop this far before the end of a lane that must 
 STOP_LINE_MARGIN_M = 0.5  # [m] stop this far before a red signal
 CLEAR_M = 3.0  # [m] room beyond a junction, besides its own length, a vehicle needs to enter it
 CRAWL_MPS = 2.0  # [m/s] a leader slower than this beyond a junction may not clear it in time
-COURTESY_M = 100.0  # [m] a merger this close to its lane's end is let in by the controlled follower
+COURTESY_M = 100.0  # [m] a route's change this close to its lane's end is due whatever the speed
 NEAR_REACH_R_SAFE = 3.0
+LANE_CHANGE_ROOM_M = 1.0  # [m] extra room the nominal plans where a lane change is to happen
+LC_STRATEGIC = 3.0
+"""SUMO's ``lcStrategic`` for controlled vehicles (SUMO's default 1): SUMO's strategic lane changer
+looks ``10 s x lcStrategic`` of driving ahead per lane change a route needs. SUMO's own drivers
+also drift right (keep-right) and are let in by cooperative followers; controlled vehicles do
+neither (lane-change mode 513), so they start three times as early. Measured on I-24 at
+penetration 1.0: with SUMO's default the off-ramp traffic reached its lane end and stood there."""
+LC_STRATEGIC_PARAM = str(LC_STRATEGIC)
+LOOK_AHEAD_S = 10.0 * LC_STRATEGIC
+"""[s] of driving per lane change: once a route's change is this close to its lane's end it is
+*due*: the vehicle falls back behind a target-lane follower that blocks it, and a controlled
+follower lets it in."""
 RELEASE_EVERY_S = 10.0  # [s] how often the estimator frees the pairs of vehicles that left
 """Vehicles ahead whose bodies overlap the ego's path within this many ``R_safe`` are conflict pairs
 even where the lane graph does not relate them (two branches of a diverge that still overlap)."""
@@ -530,6 +542,7 @@ class PcbfController:
                 reg.speed_mode[u] = SPEED_MODE_TAKEOVER
                 V.setLaneChangeMode(vid, LC_MODE_STRATEGIC)
                 reg.lc_mode[u] = LC_MODE_STRATEGIC
+                V.setParameter(vid, "laneChangeModel.lcStrategic", LC_STRATEGIC_PARAM)
                 V.setColor(vid, (0, 160, 255, 255))
 
     # -- pairs -------------------------------------------------------------------------------
@@ -742,31 +755,53 @@ class PcbfController:
         ahead = (pairs.gap_m > 0) & ((pairs.kind == KIND_LEADER) | merge)
         changing = (pairs.kind == KIND_LANE_CHANGE) & pending[pairs.ego]
         target_leader = changing & (pairs.gap_m > 0)
-        # Courtesy: a controlled vehicle lets in the vehicle ahead of it that must change into its
-        # lane and is running out of lane (the P-CBF negotiation of an acceleration lane).
+        # A change is due once the lane left for it is short (SUMO's strategic lane changer looks
+        # about LOOK_AHEAD_S ahead per change); far from the lane's end the gaps slide by themselves.
         lane_end = snap.route.lane_end_m if snap.route is not None else np.full(speed.size, np.inf)
-        courtesy = changing & (pairs.gap_m <= 0) & snap.controlled[pairs.other]
-        courtesy &= lane_end[pairs.ego] < COURTESY_M
-        # Only a follower that can still stop behind the merger lets it in; one already beside
-        # it drives on (stopping there would block both for good).
-        courtesy &= -pairs.gap_m >= pair_radius(self.r_safe, length[pairs.ego], length[pairs.other])
+        changes = snap.route.changes_left if snap.route is not None else np.zeros(speed.size, np.intp)
+        due = lane_end < np.maximum(COURTESY_M, LOOK_AHEAD_S * np.maximum(speed, 10.0) * changes)
+        behind = changing & (pairs.gap_m <= 0) & due[pairs.ego]
+        # Courtesy: a controlled follower on the target lane lets in the vehicle whose change into
+        # its lane is due, if it can still stop behind it; one already beside it drives on
+        # (stopping there would block both for good).
+        courtesy = behind & snap.controlled[pairs.other]
+        # A single change off an acceleration lane is the merge the P-CBF rows negotiate; the
+        # follower makes room outright only near the lane's end, or for a vehicle that still
+        # has to cross several lanes.
+        courtesy &= (lane_end[pairs.ego] < COURTESY_M) | (changes[pairs.ego] >= 2)
+        # The follower's centre must still be r behind the merger's (front-to-front gap less half
+        # their length difference): a car 16.5 m behind a 15 m truck's front is 11.5 m from its
+        # centre, inside r = 12.5 m, and waiting there would block both.
+        centre_gap = -pairs.gap_m - 0.5 * (length[pairs.ego] - length[pairs.other])
+        courtesy &= centre_gap >= pair_radius(self.r_safe, length[pairs.ego], length[pairs.other])
+        # Taking a gap: otherwise a vehicle whose change is blocked by the target lane's follower
+        # (beside it, or closing in) falls back behind it instead of driving beside it to the
+        # lane's end, so the gap behind it opens (SUMO's drivers do the same).
+        fall_back = behind & self._lc_blocking & ~courtesy
         a_follow = np.full(speed.size, np.inf)
-        for sel, floor, swap in (
-            ((ahead & snap.controlled[pairs.ego]).nonzero()[0], -np.inf, False),
+        # Room for a lane change is planned with LANE_CHANGE_ROOM_M on top: the gap is measured
+        # along the line, the gate's h between centres, and two vehicles that stop just short of
+        # the room a change needs can block each other for good.
+        room = LANE_CHANGE_ROOM_M
+        for sel, floor, swap, extra in (
+            ((ahead & snap.controlled[pairs.ego]).nonzero()[0], -np.inf, False, 0.0),
             # Falling in behind the target lane's leader (or letting a merger in) is done gently:
             # braking hard beside the target lane would only lose the speed the merge needs.
-            (target_leader.nonzero()[0], -self.nominal_decel, False),
-            (courtesy.nonzero()[0], 0.5 * self.a_min, True),
+            (target_leader.nonzero()[0], -self.nominal_decel, False, room),
+            (courtesy.nonzero()[0], 0.5 * self.a_min, True, room),
+            (fall_back.nonzero()[0], -self.nominal_decel, False, room),
         ):
             if not sel.size:
                 continue
             e, o = pairs.ego[sel], pairs.other[sel]
             if swap:
                 e, o = o, e
-            gap = np.abs(pairs.gap_m[sel]) - length[o]  # front to front, less the leader's length
+            # Front to front, less the leader's length (negative for a follower to fall behind).
+            gap = (-pairs.gap_m[sel] if swap else pairs.gap_m[sel]) - length[o]
             # Standing still, the barrier wants the centres r + margin apart: never plan closer.
             r = pair_radius(self.r_safe, length[e], length[o])
             s0 = np.maximum(self.standstill_gap, r + self.row_margin - 0.5 * (length[e] + length[o]))
+            s0 = s0 + extra
             # A vehicle that brakes less than its leader (a truck behind a car) keeps the
             # difference of their braking distances on top: it can stop behind a leader braking
             # at its vType's decel.
@@ -806,18 +841,31 @@ class PcbfController:
             primary[ego[first]] = pairs.other[order[first]]
         return primary
 
+    def _landed_h(self, snap, pairs, geo, lc: IntArray) -> FloatArray:
+        """``h`` of lane-change pairs with the ego where the change puts it: SUMO keeps the lane
+        position, so the ego's centre on the target lane, from that lane's shape. The projection
+        onto the ego's heading is not enough on a curved link: on I-24 a change it allowed came
+        out 0.7 m inside ``R_safe``."""
+        ego = pairs.ego[lc]
+        front, head = self.geometry.locate(snap.route.change_target[ego], snap.lanepos[ego])
+        d = front - 0.5 * snap.length[ego][:, None] * head - snap.centre[pairs.other[lc]]
+        return np.einsum("pk,pk->p", d, d) - geo.r[lc] ** 2
+
     def _lane_change_gate(self, snap, pairs, geo, alpha) -> tuple[BoolArray, BoolArray]:
         """Which controlled vehicles need a lane change (pending) and may make it now (open).
 
-        Open when both target-lane neighbours are at ``h >= 0`` (longitudinally), the ego's rows
-        against the target lane's leader admit an acceleration of at least ``a_min / 2`` (no hard
-        braking needed), and the target lane's follower can keep its own barrier against the ego
-        braking at most ``a_min / 2`` of its own: the rear vehicle is responsible, but the change
-        must leave it a comfortable answer. Within :data:`COURTESY_M` of the lane's end both may
-        be asked for their full ``a_min`` (a gap SUMO's drivers would take). The follower's row is
-        its P-CBF row with the ego as
-        its leader (projected onto the follower's heading), with the follower's style if it is
-        controlled and, for a SUMO driver, the ego's own style as the assumption.
+        Open when both target-lane neighbours are at ``h >= 0``, longitudinally and where the
+        change puts the ego (:meth:`_landed_h`), the ego's rows against the target lane's leader
+        admit an acceleration of
+        at least ``a_min / 2`` (no hard braking needed), and the target lane's follower can keep
+        its own barrier against the ego braking at most ``a_min / 2`` of its own: the rear vehicle
+        is responsible, but the change must leave it a comfortable answer. Within
+        :data:`COURTESY_M` of the lane's end both may be asked for their full ``a_min`` (a gap
+        SUMO's drivers would take). The follower's row is its P-CBF row with the ego as its
+        leader (projected onto the follower's heading), with the follower's style if it is
+        controlled and, for a SUMO driver, the ego's own style as the assumption. The pairs that
+        keep a gate closed are kept (``_lc_blocking``) for the nominal: a vehicle whose change is
+        due falls back behind a blocking follower.
         """
         n = len(snap.ids)
         route = snap.route
@@ -825,6 +873,7 @@ class PcbfController:
         if route is not None:
             pending = snap.controlled & (route.change_target >= 0)
         open_ = np.zeros(n, dtype=bool)
+        self._lc_blocking = np.zeros(pairs.ego.size, dtype=bool)
         if not pending.any():
             return pending, open_
         reg, uid = self.registry, snap.uid
@@ -832,8 +881,8 @@ class PcbfController:
         # all of it once the lane is running out (as SUMO's drivers accept a gap there).
         share = np.where(route.lane_end_m < COURTESY_M, 1.0, 0.5)
         lc = ((pairs.kind == KIND_LANE_CHANGE) & snap.controlled[pairs.ego]).nonzero()[0]
-        blocked = np.zeros(n, dtype=bool)
-        np.logical_or.at(blocked, pairs.ego[lc[geo.h[lc] < 0]], True)
+        blocking = self._lc_blocking  # the target-lane neighbours that keep each gate closed
+        blocking[lc[(geo.h[lc] < 0) | (self._landed_h(snap, pairs, geo, lc) < 0)]] = True
         ahead, behind = lc[pairs.gap_m[lc] > 0], lc[pairs.gap_m[lc] <= 0]
         if ahead.size:
             rows = self._pair_rows(snap, pairs, geo, alpha, ahead)
@@ -841,8 +890,7 @@ class PcbfController:
             with np.errstate(divide="ignore", invalid="ignore"):
                 needed = rows.d / rows.c
             ego = pairs.ego[ahead]
-            hard = brake & (needed < share[ego] * reg.a_min[uid[ego]])
-            np.logical_or.at(blocked, ego[hard], True)
+            blocking[ahead[brake & (needed < share[ego] * reg.a_min[uid[ego]])]] = True
         if behind.size:
             ego, fol = pairs.ego[behind], pairs.other[behind]
             g = pair_geometry(
@@ -862,8 +910,9 @@ class PcbfController:
             with np.errstate(divide="ignore", invalid="ignore"):
                 needed = rows.d / rows.c
             a_min_f = np.where(snap.controlled[fol], reg.a_min[uid[fol]], -reg.decel[uid[fol]])
-            hard = (rows.c > 0) & (needed < share[ego] * a_min_f)
-            np.logical_or.at(blocked, ego[hard], True)
+            blocking[behind[(rows.c > 0) & (needed < share[ego] * a_min_f)]] = True
+        blocked = np.zeros(n, dtype=bool)
+        blocked[pairs.ego[blocking]] = True
         open_ = pending & ~blocked
         self.counters["lane_changes_blocked_steps"] += int(np.count_nonzero(pending & ~open_))
         return pending, open_

@@ -29,6 +29,12 @@ Cases (``CASES``):
   turn right and left and must yield.
 - ``trucks``: an on-ramp with a 250 m acceleration lane, about 25 % trucks on the main road and on the
   ramp.
+- ``weave_short_exit``: a busy 3-lane motorway (about 1300 veh/h/lane, trucks among them) whose
+  off-ramp leaves a 95 m deceleration lane: main lane 0 feeds both the deceleration lane and the
+  next edge's lane 1, so through traffic that stays right must move over there while exit traffic
+  from the middle and left lanes (two and three lane changes) crosses it the other way. Built after
+  the I-24 network's second exit (``networks/real/i24_nashville``), where controlled vehicles that
+  waited for those changes on the short edge blocked each other for good.
 
 All demand is deterministic: flows with ``begin``, ``period`` and ``number`` and explicit ``departLane``
 and ``departSpeed``, each with its own embedded route, so a vehicle ``X.N`` belongs to flow ``X`` and
@@ -66,6 +72,7 @@ CASES: tuple[str, ...] = (
     "ramp_metering",
     "priority_junction",
     "trucks",
+    "weave_short_exit",
 )
 
 STEP_LENGTH_S = 0.1
@@ -604,6 +611,37 @@ def _trucks() -> _Plan:
     return plan
 
 
+def _weave_short_exit() -> _Plan:
+    plan = _Plan("weave_short_exit", duration_s=240.0)
+    plan.vtypes["car"] = CAR
+    plan.vtypes["truck"] = TRUCK
+    plan.node("start", 0.0, 0.0)
+    plan.node("dec_start", 900.0, 0.0, "priority")
+    plan.node("div", 995.0, 0.0, "priority")
+    plan.node("end", 1500.0, 0.0)
+    plan.edge("m1", "start", "dec_start", 3, MOTORWAY_MPS)
+    plan.edge("dec", "dec_start", "div", 4, MOTORWAY_MPS)
+    plan.edge("m2", "div", "end", 3, MOTORWAY_MPS)
+    a = math.radians(10.0)
+    first = (995.0 + HALF_W * math.sin(a), _lane_centre_y(0, 4) + HALF_W * math.cos(a))
+    last = (first[0] + 300.0 * math.cos(a), first[1] - 300.0 * math.sin(a))
+    plan.node("off_end", *last)
+    plan.edge("off", "div", "off_end", 1, RAMP_MPS, shape=[first, last])
+    plan.connect("m1", "dec", 0, 0)
+    plan.straight("m1", "dec", 3, to_shift=1)
+    plan.straight("dec", "m2", 3, from_shift=1)
+    plan.connect("dec", "off", 0, 0)
+    thru, off = ("m1", "dec", "m2"), ("m1", "dec", "off")
+    plan.flow(_Flow("thru_l0", "car", thru, 0.0, 1300.0, 0, 25.0))
+    plan.flow(_Flow("thru_l1", "car", thru, 0.7, 1300.0, 1, 25.0))
+    plan.flow(_Flow("thru_l2", "car", thru, 1.3, 1300.0, 2, 25.0))
+    plan.flow(_Flow("thru_truck", "truck", thru, 2.0, 200.0, 1, 22.0))
+    plan.flow(_Flow("off_l1", "car", off, 2.5, 300.0, 1, 25.0))
+    plan.flow(_Flow("off_l2", "car", off, 4.0, 400.0, 2, 25.0))
+    plan.flow(_Flow("off_truck", "truck", off, 9.0, 100.0, 2, 22.0))
+    return plan
+
+
 _PLANS = {
     "diverge_queue": _diverge_queue,
     "two_merges": _two_merges,
@@ -612,6 +650,7 @@ _PLANS = {
     "ramp_metering": _ramp_metering,
     "priority_junction": _priority_junction,
     "trucks": _trucks,
+    "weave_short_exit": _weave_short_exit,
 }
 assert tuple(_PLANS) == CASES
 

@@ -150,6 +150,7 @@ def test_cases_are_the_documented_ones() -> None:
         "ramp_metering",
         "priority_junction",
         "trucks",
+        "weave_short_exit",
     )
     with pytest.raises(ValueError, match="unknown case"):
         build_case("no_such_case", Path("unused"))
