@@ -49,8 +49,6 @@ __all__ = [
 
 RED_STATES = frozenset("rRu")  # red, red-yellow: never enter
 YELLOW_STATES = frozenset("yY")  # stop if the vehicle still can
-LANE_END_PREFERENCE_M = 50.0  # [m] a neighbour whose lanes run this much further is the better lane
-SEQUENCE_END_MAX_M = 2000.0  # [m] lane-sequence ends farther ahead are read again on the next lane
 PERMISSIVE_GREEN = "g"  # a minor green: the turn yields to oncoming traffic
 SIGNAL_STATES = RED_STATES | YELLOW_STATES | frozenset("gG")
 
@@ -201,69 +199,28 @@ def route_view(
     stale = reg.best_lane[uid_c] != lane_c
     if stale.any():
         for k in ctrl[stale].tolist():
-            offset, length = _route_need(V, ids[k], table.lane_ids[lane[k]], table)
+            offset, length = 0, np.inf
+            lane_id = table.lane_ids[lane[k]]
+            for entry in V.getBestLanes(ids[k]):
+                if entry[0] == lane_id:
+                    offset, length = int(entry[3]), float(entry[1])
+                    break
             u = uid[k]
             reg.best_lane[u], reg.best_offset[u], reg.best_length[u] = lane[k], offset, length
             target = rules.left[lane[k]] if offset > 0 else rules.right[lane[k]] if offset < 0 else -1
             reg.best_target[u] = target
-    view.change_target[ctrl] = reg.best_target[uid_c]
-    view.changes_left[ctrl] = np.abs(reg.best_offset[uid_c])
-    # The end of the lane sequence: where the lane must be left (now, or on a later edge: an
-    # on-ramp whose acceleration lane ends), a stop point until the change is made.
-    view.lane_end_m[ctrl] = reg.best_length[uid_c] - lanepos[ctrl]
+    target = reg.best_target[uid_c]
+    changing = target >= 0
+    if changing.any():
+        k = ctrl[changing]
+        view.change_target[k] = target[changing]
+        view.lane_end_m[k] = reg.best_length[uid[k]] - lanepos[k]
+        view.changes_left[k] = np.abs(reg.best_offset[uid[k]])
     # Signals ahead that are not green, on lanes that approach one.
     if rules.tls_ids:
         for k in ctrl[rules.approach[lane_c]].tolist():
             view.stop_m[k], view.stop_yellow[k], view.signal_m[k] = _first_signal_stop(V, ids[k], horizon_m)
     return view
-
-
-def _route_need(V, vid: str, lane_id: str, table: LaneTable) -> tuple[int, float]:
-    """The lane changes the route needs from ``lane_id`` (SUMO's best-lane offset: + left) and the
-    distance from the lane's start to where the lane must be left [m] (inf: it need not be).
-
-    Where SUMO sees no change needed here but the lane's sequence ends on a later edge while a
-    neighbouring lane's runs on (a lane that feeds only an off-ramp, a short acceleration lane),
-    the change is asked for now, towards that neighbour: on the short edge it may be too late,
-    and two vehicles that want to swap lanes there can block each other for good.
-    """
-    entries = {entry[0]: entry for entry in V.getBestLanes(vid)}
-    entry = entries.get(lane_id)
-    if entry is None:
-        return 0, np.inf
-    offset = int(entry[3])
-    if offset != 0:
-        return offset, float(entry[1])
-    end = _sequence_end(V, vid, entry, table)
-    if not np.isfinite(end):
-        return 0, end
-    edge, index = lane_id.rsplit("_", 1)
-    for side in (1, -1):
-        other = entries.get(f"{edge}_{int(index) + side}")
-        better = other is not None and int(other[3]) == 0
-        if better and _sequence_end(V, vid, other, table) > end + LANE_END_PREFERENCE_M:
-            return side, end
-    return 0, end
-
-
-def _sequence_end(V, vid: str, entry: tuple, table: LaneTable) -> float:
-    """Where the lane sequence of a ``getBestLanes`` entry ends, for a lane the route needs no
-    change from, measured from that lane's start [m]; inf where it runs to the route's end.
-
-    SUMO's continuation lists one lane per edge and stops where the route needs a lane change
-    further on (an on-ramp whose acceleration lane ends), while its length counts on past that
-    change, so the end is summed from the listed lanes (junction lanes left out: the stop point
-    comes a few metres early, never late). Ends beyond :data:`SEQUENCE_END_MAX_M` are not kept
-    (SUMO's list also stops where its 3000 m look-ahead does).
-    """
-    lanes = entry[5]
-    if not lanes or lanes[-1].rsplit("_", 1)[0] == V.getRoute(vid)[-1]:
-        return np.inf
-    index = table.index_of(lanes)
-    if (index < 0).any():
-        return np.inf
-    end = float(table.length[index].sum())
-    return end if end < SEQUENCE_END_MAX_M else np.inf
 
 
 def _first_signal_stop(V, vid: str, horizon_m: float) -> tuple[float, bool, float]:
