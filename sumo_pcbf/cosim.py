@@ -85,6 +85,7 @@ CLEAR_M = 3.0  # [m] room beyond a junction, besides its own length, a vehicle n
 CRAWL_MPS = 2.0  # [m/s] a leader slower than this beyond a junction may not clear it in time
 COURTESY_M = 100.0  # [m] a route's change this close to its lane's end is due whatever the speed
 NEAR_REACH_R_SAFE = 3.0
+FALL_BACK_MIN_MPS = 2.0  # [m/s] a vehicle falls back behind a blocking follower only this fast
 LANE_CHANGE_ROOM_M = 1.0  # [m] extra room the nominal plans where a lane change is to happen
 LC_STRATEGIC = 3.0
 """SUMO's ``lcStrategic`` for controlled vehicles (SUMO's default 1): SUMO's strategic lane changer
@@ -778,6 +779,12 @@ class PcbfController:
         # (beside it, or closing in) falls back behind it instead of driving beside it to the
         # lane's end, so the gap behind it opens (SUMO's drivers do the same).
         fall_back = behind & self._lc_blocking & ~courtesy
+        # Falling back never takes the vehicle below FALL_BACK_MIN_MPS: stopping beside a crawling
+        # follower (at the start of an acceleration lane, in a queue) blocks the lane behind it;
+        # it drives on to where the follower lets it in.
+        fall_back &= (speed[pairs.other] >= FALL_BACK_MIN_MPS) & (speed[pairs.ego] > FALL_BACK_MIN_MPS)
+        fb = fall_back.nonzero()[0]
+        fb_floor = np.maximum(-self.nominal_decel, (FALL_BACK_MIN_MPS - speed[pairs.ego[fb]]) / self.dt)
         a_follow = np.full(speed.size, np.inf)
         # Room for a lane change is planned with LANE_CHANGE_ROOM_M on top: the gap is measured
         # along the line, the gate's h between centres, and two vehicles that stop just short of
@@ -789,7 +796,7 @@ class PcbfController:
             # braking hard beside the target lane would only lose the speed the merge needs.
             (target_leader.nonzero()[0], -self.nominal_decel, False, room),
             (courtesy.nonzero()[0], 0.5 * self.a_min, True, room),
-            (fall_back.nonzero()[0], -self.nominal_decel, False, room),
+            (fb, fb_floor, False, room),
         ):
             if not sel.size:
                 continue
