@@ -35,9 +35,13 @@ which vehicles were in a yield zone.
 Lane changes stay with SUMO (lane-change mode 513: strategic changes only, respecting others'
 gaps). A controlled vehicle whose route needs a lane change (``getBestLanes``) may change only while
 both target-lane neighbours are at ``h >= 0`` (longitudinally) and their rows admit a comfortable
-acceleration; while the change is pending, the target lane's leader is a leader of the nominal (the
-vehicle falls in behind it instead of waiting at the lane end), and the point where the lane stops
-serving the route is a stop point.
+acceleration, with the ego placed where the change puts it (:meth:`PcbfController._landed_h`);
+while the change is pending, the target lane's leader is a leader of the nominal (the vehicle falls
+in behind it instead of waiting at the lane end), and the point where the lane stops serving the
+route is a stop point. Once the change is *due* (:data:`LOOK_AHEAD_S` per change before the lane's
+end) a vehicle blocked by the target lane's follower falls back behind it, and a controlled
+follower lets in a vehicle near its lane's end or one that must cross several lanes. SUMO's
+``lcStrategic`` is :data:`LC_STRATEGIC` for controlled vehicles.
 """
 
 from __future__ import annotations
