@@ -757,62 +757,26 @@ class PcbfController:
         if not self.keep_headway:
             return a_cruise
         merge = (pairs.kind == KIND_MERGE) & ~yielding[pairs.ego]  # yield zones: SUMO's order
-        ahead = (pairs.gap_m > 0) & ((pairs.kind == KIND_LEADER) | merge)
+        ahead = (
+            (pairs.gap_m > 0) & ((pairs.kind == KIND_LEADER) | merge) & snap.controlled[pairs.ego]
+        ).nonzero()[0]
+        # (ego, leader, front-to-front gap, least acceleration, extra standstill room) of every
+        # vehicle the nominal keeps a time gap to: leaders and merge partners ahead, and the
+        # vehicles a pending lane change is negotiated with (:meth:`_lane_change_leaders`).
+        e, o, gap_ff = pairs.ego[ahead], pairs.other[ahead], pairs.gap_m[ahead]
+        floor, extra = np.full(ahead.size, -np.inf), np.zeros(ahead.size)
         changing = (pairs.kind == KIND_LANE_CHANGE) & pending[pairs.ego]
-        target_leader = changing & (pairs.gap_m > 0)
-        # A change is due once the lane left for it is short (SUMO's strategic lane changer looks
-        # about LOOK_AHEAD_S ahead per change); far from the lane's end the gaps slide by themselves.
-        lane_end = snap.route.lane_end_m if snap.route is not None else np.full(speed.size, np.inf)
-        changes = snap.route.changes_left if snap.route is not None else np.zeros(speed.size, np.intp)
-        due = lane_end < np.maximum(COURTESY_M, LOOK_AHEAD_S * np.maximum(speed, 10.0) * changes)
-        behind = changing & (pairs.gap_m <= 0) & due[pairs.ego]
-        # Courtesy: a controlled follower on the target lane lets in the vehicle whose change into
-        # its lane is due, if it can still stop behind it; one already beside it drives on
-        # (stopping there would block both for good).
-        courtesy = behind & snap.controlled[pairs.other]
-        # A single change off an acceleration lane is the merge the P-CBF rows negotiate; the
-        # follower makes room outright only near the lane's end, or for a vehicle that still
-        # has to cross several lanes.
-        courtesy &= (lane_end[pairs.ego] < COURTESY_M) | (changes[pairs.ego] >= 2)
-        # The follower's centre must still be r behind the merger's (front-to-front gap less half
-        # their length difference): a car 16.5 m behind a 15 m truck's front is 11.5 m from its
-        # centre, inside r = 12.5 m, and waiting there would block both.
-        centre_gap = -pairs.gap_m - 0.5 * (length[pairs.ego] - length[pairs.other])
-        courtesy &= centre_gap >= pair_radius(self.r_safe, length[pairs.ego], length[pairs.other])
-        # Taking a gap: otherwise a vehicle whose change is blocked by the target lane's follower
-        # (beside it, or closing in) falls back behind it instead of driving beside it to the
-        # lane's end, so the gap behind it opens (SUMO's drivers do the same).
-        fall_back = behind & self._lc_blocking & ~courtesy
-        # Falling back never takes the vehicle below FALL_BACK_MIN_MPS: stopping beside a crawling
-        # follower (at the start of an acceleration lane, in a queue) blocks the lane behind it;
-        # it drives on to where the follower lets it in.
-        fall_back &= (speed[pairs.other] >= FALL_BACK_MIN_MPS) & (speed[pairs.ego] > FALL_BACK_MIN_MPS)
-        fb = fall_back.nonzero()[0]
-        fb_floor = np.maximum(-self.nominal_decel, (FALL_BACK_MIN_MPS - speed[pairs.ego[fb]]) / self.dt)
+        if changing.any():
+            more = self._lane_change_leaders(snap, pairs, changing)
+            e, o, gap_ff, floor, extra = (
+                np.concatenate(x) for x in zip((e, o, gap_ff, floor, extra), more, strict=True)
+            )
         a_follow = np.full(speed.size, np.inf)
-        # Room for a lane change is planned with LANE_CHANGE_ROOM_M on top: the gap is measured
-        # along the line, the gate's h between centres, and two vehicles that stop just short of
-        # the room a change needs can block each other for good.
-        room = LANE_CHANGE_ROOM_M
-        for sel, floor, swap, extra in (
-            ((ahead & snap.controlled[pairs.ego]).nonzero()[0], -np.inf, False, 0.0),
-            # Falling in behind the target lane's leader (or letting a merger in) is done gently:
-            # braking hard beside the target lane would only lose the speed the merge needs.
-            (target_leader.nonzero()[0], -self.nominal_decel, False, room),
-            (courtesy.nonzero()[0], 0.5 * self.a_min, True, room),
-            (fb, fb_floor, False, room),
-        ):
-            if not sel.size:
-                continue
-            e, o = pairs.ego[sel], pairs.other[sel]
-            if swap:
-                e, o = o, e
-            # Front to front, less the leader's length (negative for a follower to fall behind).
-            gap = (-pairs.gap_m[sel] if swap else pairs.gap_m[sel]) - length[o]
+        if e.size:
+            gap = gap_ff - length[o]  # bumper to bumper (negative for a follower to fall behind)
             # Standing still, the barrier wants the centres r + margin apart: never plan closer.
             r = pair_radius(self.r_safe, length[e], length[o])
-            s0 = np.maximum(self.standstill_gap, r + self.row_margin - 0.5 * (length[e] + length[o]))
-            s0 = s0 + extra
+            s0 = np.maximum(self.standstill_gap, r + self.row_margin - 0.5 * (length[e] + length[o])) + extra
             # A vehicle that brakes less than its leader (a truck behind a car) keeps the
             # difference of their braking distances on top: it can stop behind a leader braking
             # at its vType's decel.
@@ -840,6 +804,57 @@ class PcbfController:
             a_follow[k] = np.minimum(a_follow[k], np.where(end, soft, acc))
         a_follow = np.clip(a_follow[ci], reg.a_min[uid[ci]], self.nominal_accel)
         return np.minimum(a_cruise, a_follow)
+
+    def _lane_change_leaders(self, snap, pairs: ConflictPairs, changing: BoolArray):
+        """The vehicles the nominal follows for pending lane changes, as arrays (ego, leader,
+        front-to-front gap [m], least acceleration [m/s^2], extra standstill room [m]):
+
+        - the target lane's leader, fallen in behind gently (braking hard beside the target lane
+          would only lose the speed the merge needs);
+        - courtesy: a controlled target-lane follower lets in a vehicle whose change into its lane
+          is *due* (:data:`LOOK_AHEAD_S` per change before the lane's end), within
+          :data:`COURTESY_M` of its lane's end or with several lanes still to cross (a single
+          change off an acceleration lane further back is the merge the P-CBF rows negotiate),
+          and only while the follower's centre is still ``r`` behind the merger's: a car 16.5 m
+          behind a 15 m truck's front is 11.5 m from its centre, inside r = 12.5 m, and waiting
+          there would block both;
+        - taking a gap: otherwise a due vehicle blocked by the target lane's follower (beside it,
+          or closing in) falls back behind it instead of driving beside it to the lane's end, as
+          SUMO's drivers do, never below :data:`FALL_BACK_MIN_MPS` (stopping beside a crawling
+          follower, at the start of an acceleration lane or in a queue, blocks the lane behind).
+
+        Room for a change is planned with :data:`LANE_CHANGE_ROOM_M` on top: the gap is measured
+        along the line, the gate's ``h`` between centres, and two vehicles that stop just short of
+        the room a change needs can block each other for good.
+        """
+        speed, length = snap.speed, snap.length
+        n = speed.size
+        lane_end = snap.route.lane_end_m if snap.route is not None else np.full(n, np.inf)
+        changes = snap.route.changes_left if snap.route is not None else np.zeros(n, np.intp)
+        due = lane_end < np.maximum(COURTESY_M, LOOK_AHEAD_S * np.maximum(speed, 10.0) * changes)
+        target_leader = (changing & (pairs.gap_m > 0)).nonzero()[0]
+        behind = changing & (pairs.gap_m <= 0) & due[pairs.ego]
+        courtesy = behind & snap.controlled[pairs.other]
+        courtesy &= (lane_end[pairs.ego] < COURTESY_M) | (changes[pairs.ego] >= 2)
+        centre_gap = -pairs.gap_m - 0.5 * (length[pairs.ego] - length[pairs.other])
+        courtesy &= centre_gap >= pair_radius(self.r_safe, length[pairs.ego], length[pairs.other])
+        fall_back = behind & self._lc_blocking & ~courtesy
+        fall_back &= (speed[pairs.other] >= FALL_BACK_MIN_MPS) & (speed[pairs.ego] > FALL_BACK_MIN_MPS)
+        courtesy, fall_back = courtesy.nonzero()[0], fall_back.nonzero()[0]
+        fb_floor = np.maximum(
+            -self.nominal_decel, (FALL_BACK_MIN_MPS - speed[pairs.ego[fall_back]]) / self.dt
+        )
+        ego = np.concatenate([pairs.ego[target_leader], pairs.other[courtesy], pairs.ego[fall_back]])
+        other = np.concatenate([pairs.other[target_leader], pairs.ego[courtesy], pairs.other[fall_back]])
+        gap = np.concatenate([pairs.gap_m[target_leader], -pairs.gap_m[courtesy], pairs.gap_m[fall_back]])
+        floor = np.concatenate(
+            [
+                np.full(target_leader.size, -self.nominal_decel),
+                np.full(courtesy.size, 0.5 * self.a_min),
+                fb_floor,
+            ]
+        )
+        return ego, other, gap, floor, np.full(ego.size, LANE_CHANGE_ROOM_M)
 
     def _primary_partner(self, pairs: ConflictPairs, n: int) -> IntArray:
         """Each vehicle's merge or lane-change partner nearest in gap (-1 if none): its negotiator."""
