@@ -882,10 +882,10 @@ class PcbfController:
 
         Open when both target-lane neighbours are at ``h >= 0``, longitudinally and where the
         change puts the ego (:meth:`_landed_h`), the ego's rows against the target lane's leader
-        admit an acceleration of
-        at least ``a_min / 2`` (no hard braking needed), and the target lane's follower can keep
-        its own barrier against the ego braking at most ``a_min / 2`` of its own: the rear vehicle
-        is responsible, but the change must leave it a comfortable answer. Within
+        admit an acceleration of at least ``a_min / 2`` (no hard braking needed), and the target
+        lane's follower can keep its own barrier against the ego braking at most ``a_min / 2`` of
+        its own: the rear vehicle is responsible, but the change must leave it a comfortable
+        answer. Within
         :data:`COURTESY_M` of the lane's end both may be asked for their full ``a_min`` (a gap
         SUMO's drivers would take). The follower's row is its P-CBF row with the ego as its
         leader (projected onto the follower's heading), with the follower's style if it is

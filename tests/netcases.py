@@ -511,6 +511,16 @@ def _lane_drop() -> _Plan:
     return plan
 
 
+def _off_ramp(plan: _Plan, node_x: float, lanes: int) -> None:
+    """A 300 m one-lane off-ramp ``off`` from node ``div`` (at ``node_x``) to ``off_end``, leaving at
+    10 deg, its lane starting on the centre of lane 0 of the ``lanes``-lane edge it leaves."""
+    a = math.radians(10.0)
+    first = (node_x + HALF_W * math.sin(a), _lane_centre_y(0, lanes) + HALF_W * math.cos(a))
+    last = (first[0] + 300.0 * math.cos(a), first[1] - 300.0 * math.sin(a))
+    plan.node("off_end", *last)
+    plan.edge("off", "div", "off_end", 1, RAMP_MPS, shape=[first, last])
+
+
 def _offramp_two_changes() -> _Plan:
     plan = _Plan("offramp_two_changes", duration_s=220.0)
     plan.vtypes["car"] = CAR
@@ -519,12 +529,7 @@ def _offramp_two_changes() -> _Plan:
     plan.node("end", 1100.0, 0.0)
     plan.edge("m1", "start", "div", 3, MOTORWAY_MPS)
     plan.edge("m2", "div", "end", 3, MOTORWAY_MPS)
-    # The off-ramp leaves at 10 deg, its lane starting on the centre of main lane 0.
-    a = math.radians(10.0)
-    first = (600.0 + HALF_W * math.sin(a), _lane_centre_y(0, 3) + HALF_W * math.cos(a))
-    last = (first[0] + 300.0 * math.cos(a), first[1] - 300.0 * math.sin(a))
-    plan.node("off_end", *last)
-    plan.edge("off", "div", "off_end", 1, RAMP_MPS, shape=[first, last])
+    _off_ramp(plan, 600.0, 3)
     plan.straight("m1", "m2", 3)
     plan.connect("m1", "off", 0, 0)
     plan.flow(_Flow("thru_l0", "car", ("m1", "m2"), 0.0, 600.0, 0, 22.0))
@@ -622,11 +627,7 @@ def _weave_short_exit() -> _Plan:
     plan.edge("m1", "start", "dec_start", 3, MOTORWAY_MPS)
     plan.edge("dec", "dec_start", "div", 4, MOTORWAY_MPS)
     plan.edge("m2", "div", "end", 3, MOTORWAY_MPS)
-    a = math.radians(10.0)
-    first = (995.0 + HALF_W * math.sin(a), _lane_centre_y(0, 4) + HALF_W * math.cos(a))
-    last = (first[0] + 300.0 * math.cos(a), first[1] - 300.0 * math.sin(a))
-    plan.node("off_end", *last)
-    plan.edge("off", "div", "off_end", 1, RAMP_MPS, shape=[first, last])
+    _off_ramp(plan, 995.0, 4)
     plan.connect("m1", "dec", 0, 0)
     plan.straight("m1", "dec", 3, to_shift=1)
     plan.straight("dec", "m2", 3, from_shift=1)
