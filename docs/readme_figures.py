@@ -71,10 +71,12 @@ def real_networks() -> list[str]:
 def paper_claims() -> list[str]:
     """The paper's claims against ours, from ``docs/paper/paper.json``."""
     doc = _load_json(DOCS / "paper" / "paper.json")
-    mark = {True: "holds", False: "**differs**", None: "-"}
+    mark = {True: "holds", False: "differs", None: "-"}
     lines = ["| claim | paper | ours | |", "|---|---|---|---|"]
     for c in doc["claims"]:
-        lines.append(f"| {c['claim']} | {c['paper']} | {c['ours']} | {mark[c['holds']]} |")
+        verdict = c.get("verdict") or mark[c["holds"]]
+        shown = verdict if c["holds"] is not False else f"**{verdict}**"
+        lines.append(f"| {c['claim']} | {c['paper']} | {c['ours']} | {shown} |")
     return lines
 
 

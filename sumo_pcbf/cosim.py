@@ -1,6 +1,8 @@
 """One step of the co-simulation, as a pipeline of stages over arrays of all vehicles.
 
     observe   SUMO -> Snapshot          ids, lanes, SUMO's own positions/headings, speeds, route needs
+    perceive  Snapshot -> what others see of each vehicle (:mod:`sumo_pcbf.observation`: noisy,
+              late, lost messages, dead-reckoned; the truth when ``[observation]`` is exact)
     pairs     Snapshot -> ConflictPairs leaders along each route, merge partners, lane-change targets
     estimate  last step's samples -> the style estimator
     styles    estimates -> alpha of every controlled vehicle (assigned, or the adaptive rule)
@@ -19,6 +21,10 @@ Geometry. Barriers use vehicle *centres* ``front - L/2 e`` from SUMO's position 
 for two 5 m cars); the filter's rows add a margin to ``r`` (:func:`row_margin`: what a neighbour's
 braking takes off the distance in one step). Pairs on parallel lanes (lane-change targets) use the
 longitudinal part of ``dx`` only: the neighbour is projected onto the ego's heading.
+
+Perception. The rows, the lane-change gate and the estimator see the *other* vehicles where they
+are perceived (``_seen_centre``, ``_seen_velocity``), with the radius grown by the perception margin
+(``ObservationModel.margin_m``); a vehicle's own state, the stop points and the audit are exact.
 
 Rules of the road. A stop point (a red signal, a yellow one the vehicle can still stop for, the end
 of a lane its route must leave) is an upper-bound row that keeps the vehicle able to stop before it
@@ -57,7 +63,8 @@ from numpy.typing import NDArray
 
 from .adaptive import StyleTable, pairwise_rows
 from .audit import AuditInput, SafetyAudit, conflict_mask, near_pairs, pair_radius
-from .estimator import EstimatorConfig, StyleEstimator, style_samples
+from .estimator import EstimatorConfig, StyleEstimator, style_samples, unusable_samples
+from .observation import Perception, gate_offsets, gate_slope_se, gate_slopes
 from .pairs import (
     KIND_FOLLOWER,
     KIND_LANE_CHANGE,
@@ -238,16 +245,23 @@ class _Registry:
 
 @dataclass
 class _Previous:
-    """The last step's arrays, for the estimator (which needs the speed change over the step)."""
+    """One past step as the observers received it, for the estimator (which needs the speed change
+    over the step, and with noise the speeds around it)."""
 
     step: int
     uid: IntArray
-    centre: FloatArray
-    velocity: FloatArray
+    centre: FloatArray  # (n, 2) [m] each vehicle's own message (its centre, with its noise)
+    velocity: FloatArray  # (n, 2) [m/s] from the message's speed
     heading: FloatArray
-    speed: FloatArray
+    speed: FloatArray  # (n,) [m/s] the message's speed
     length: FloatArray
-    pairs: ConflictPairs
+    sent: BoolArray  # (n,) the message was not lost
+    seen_centre: FloatArray  # (n, 2) [m] where the vehicles were perceived at this step
+    seen_velocity: FloatArray  # (n, 2) [m/s]
+    seen_margin: FloatArray  # (n,) [m] the rows' perception margin against each vehicle
+    pairs: ConflictPairs  # the step's conflict pairs (the observers' own)
+    pair_active: BoolArray  # (p,) each pair's row bound its ego's answer (the observers know theirs)
+    partners: ConflictPairs  # pairs from lanes and positions alone (what an observer can derive)
     alpha: FloatArray  # (n, q) style each vehicle used (NaN rows for background vehicles)
 
 
@@ -263,16 +277,31 @@ class PairGeometry:
 
 
 def pair_geometry(
-    centre: FloatArray, heading: FloatArray, length: FloatArray, r_safe: float, ego, other, projected
+    centre: FloatArray,
+    heading: FloatArray,
+    length: FloatArray,
+    r_safe: float,
+    ego,
+    other,
+    projected,
+    centre_other: FloatArray | None = None,
+    margin: FloatArray | None = None,
 ) -> PairGeometry:
-    """Positions, radius and ``h`` of pairs (ego, other); ``projected`` pairs use ``dx . e_ego`` only."""
-    x_i, x_j = centre[ego], centre[other].copy()
+    """Positions, radius and ``h`` of pairs (ego, other); ``projected`` pairs use ``dx . e_ego`` only.
+
+    ``centre_other`` (default ``centre``): where the ego perceives the others; ``margin`` [m] per
+    pair is added to the radius (what that perception may be wrong by).
+    """
+    x_i = centre[ego]
+    x_j = (centre if centre_other is None else centre_other)[other].copy()
     if projected.any():
         e = heading[ego[projected]]
         dx = x_i[projected] - x_j[projected]
         along = np.einsum("pk,pk->p", dx, e)
         x_j[projected] = x_i[projected] - along[:, None] * e
     r = pair_radius(r_safe, length[ego], length[other])
+    if margin is not None:
+        r = r + margin
     dx = x_i - x_j
     dist = np.sqrt(np.einsum("pk,pk->p", dx, dx))
     return PairGeometry(x_i, x_j, r, dist, dist * dist - r * r)
@@ -414,6 +443,12 @@ class PcbfController:
                 window=max(est.window, q_est + 1),
                 converge_tol=est.converge_tol,
                 converge_updates=est.converge_updates,
+                noise_sigmas=est.noise_sigmas,
+                converge_rel_se=est.converge_rel_se,
+                # Uncertainty judged where the data are (each pair's h_ref): judged at the adaptive
+                # rule's reference gap, 17 of 30 noisy prediction trials never converged (their
+                # rows bind at smaller h, and the extrapolation's error is large).
+                reference_h=None,
             )
         )
         self.filter = make_filter(ctrl.backend)
@@ -442,7 +477,16 @@ class PcbfController:
         self.registry.ensure(64)
         self._last_count = 0
         self._signals: dict[str, str] = {}
-        self.prev: _Previous | None = None
+        self.history: list[_Previous] = []  # the steps the estimator may still sample
+        self.observation = scenario.observation
+        self.perception = None if self.observation.exact else Perception(self.observation, self.dt, self.seed)
+        self.latency_steps = self.observation.latency_steps(self.dt)
+        self.smoothing_steps = self.observation.smoothing_steps(self.dt)
+        # The estimator samples the step whose speeds around it have all arrived.
+        self.sample_lag = self.latency_steps + self.smoothing_steps + 1
+        self.gate_offsets = gate_offsets(self.smoothing_steps)
+        self._speed_ring = np.zeros((64, self.sample_lag + self.smoothing_steps + 2))
+        self._speed_ring_step = np.full(self._speed_ring.shape, -1, dtype=np.int64)
         self.step_index = 0
         self._release_every = max(1, round(RELEASE_EVERY_S / self.dt))
         self._released_to = 0  # vehicles last seen before this step have been released
@@ -464,6 +508,7 @@ class PcbfController:
             "stop_row_steps": 0,
             "estimator_samples": 0,
             "estimator_accepted": 0,
+            "pairwise_row_steps": 0,  # rows of the paper's pairwise condition applied
         }
         self.cavs_inserted = 0
         self.designated_inserted = 0
@@ -559,6 +604,7 @@ class PcbfController:
         pairs = conflict_pairs(
             self.table, np.where(known, snap.lane, -1), snap.lanepos, None, self.horizon, targets
         )
+        self._graph_pairs = pairs  # what an observer can derive from lanes and positions
         pairs = with_route_leaders(pairs, snap.route)
         reach = max(NEAR_REACH_R_SAFE * self.r_safe, self.audit.reach(snap.length))
         i, j = near_pairs(snap.centre, reach)
@@ -622,7 +668,7 @@ class PcbfController:
             snap.velocity[e_idx],
             snap.heading[e_idx],
             geo.x_j[sel],
-            snap.velocity[o_idx],
+            self._seen_velocity[o_idx],
             alpha[e_idx],
             geo.r[sel] + self.row_margin,
             self.dt,
@@ -692,6 +738,7 @@ class PcbfController:
         ci = controlled.nonzero()[0]
         local[ci] = np.arange(ci.size)
         row_veh, row_c, row_d = [], [], []
+        self._row_pairs = ri  # the pairs whose rows come first, in this order
         if ri.size:
             rows = self._pair_rows(snap, pairs, geo, alpha, ri)
             row_veh.append(local[pairs.ego[ri]])
@@ -712,7 +759,15 @@ class PcbfController:
             a_j_full = np.zeros((a_j.shape[0], self.q))
             a_j_full[:, : a_j.shape[1]] = np.clip(a_j, 0.0, None)
             g = pair_geometry(
-                snap.centre, snap.heading, snap.length, self.r_safe, e_idx, o_idx, np.zeros(e_idx.size, bool)
+                snap.centre,
+                snap.heading,
+                snap.length,
+                self.r_safe,
+                e_idx,
+                o_idx,
+                np.zeros(e_idx.size, bool),
+                self._seen_centre,
+                self._seen_margin[o_idx],
             )
             c, d = pairwise_rows(
                 g.x_i, snap.heading[e_idx], g.x_j, alpha[e_idx], a_j_full, g.r + self.row_margin, self.dt
@@ -720,6 +775,7 @@ class PcbfController:
             row_veh.append(local[e_idx])
             row_c.append(c)
             row_d.append(d)
+            self.counters["pairwise_row_steps"] += int(e_idx.size)
         if not row_veh:
             return np.zeros(0, np.intp), np.zeros(0), np.zeros(0)
         return np.concatenate(row_veh), np.concatenate(row_c), np.concatenate(row_d)
@@ -874,7 +930,7 @@ class PcbfController:
         out 0.7 m inside ``R_safe``."""
         ego = pairs.ego[lc]
         front, head = self.geometry.locate(snap.route.change_target[ego], snap.lanepos[ego])
-        d = front - 0.5 * snap.length[ego][:, None] * head - snap.centre[pairs.other[lc]]
+        d = front - 0.5 * snap.length[ego][:, None] * head - self._seen_centre[pairs.other[lc]]
         return np.einsum("pk,pk->p", d, d) - geo.r[lc] ** 2
 
     def _lane_change_gate(self, snap, pairs, geo, alpha) -> tuple[BoolArray, BoolArray]:
@@ -920,12 +976,20 @@ class PcbfController:
         if behind.size:
             ego, fol = pairs.ego[behind], pairs.other[behind]
             g = pair_geometry(
-                snap.centre, snap.heading, snap.length, self.r_safe, fol, ego, np.ones(fol.size, bool)
+                self._seen_centre,
+                snap.heading,
+                snap.length,
+                self.r_safe,
+                fol,
+                ego,
+                np.ones(fol.size, bool),
+                snap.centre,
+                self._seen_margin[fol],
             )
             style = np.where(np.isnan(alpha[fol]), alpha[ego], alpha[fol])
             rows = pair_rows(
                 g.x_i,
-                snap.velocity[fol],
+                self._seen_velocity[fol],
                 snap.heading[fol],
                 g.x_j,
                 snap.velocity[ego],
@@ -971,21 +1035,31 @@ class PcbfController:
     def step(self, sim: ModuleType) -> StepRecord:
         """Read the state, run the pipeline, write the accelerations (before ``simulationStep``)."""
         snap = self._observe(sim)
+        self._perceive(snap)
         pairs = self._pairs(snap)
         if self.estimate:
-            self._update_estimator(snap.uid, snap.speed, snap.time_s)
+            self._update_estimator(snap.time_s)
             if self.step_index % self._release_every == 0:
                 self._release_departed()
         alpha, partner_alpha = self._styles(snap, pairs)
-        geo = pair_geometry(
-            snap.centre,
-            snap.heading,
-            snap.length,
-            self.r_safe,
-            pairs.ego,
-            pairs.other,
-            pairs.kind == KIND_LANE_CHANGE,
+        projected = pairs.kind == KIND_LANE_CHANGE
+        geo = true_geo = pair_geometry(
+            snap.centre, snap.heading, snap.length, self.r_safe, pairs.ego, pairs.other, projected
         )
+        if self.perception is not None:
+            # The controller's geometry: others where the ego perceives them, the radius grown
+            # by what that may be wrong by; the record (and the audit) keep the truth.
+            geo = pair_geometry(
+                snap.centre,
+                snap.heading,
+                snap.length,
+                self.r_safe,
+                pairs.ego,
+                pairs.other,
+                projected,
+                self._seen_centre,
+                self._seen_margin[pairs.other],
+            )
         pending, lc_open = self._lane_change_gate(snap, pairs, geo, alpha)
         stop_m = self._stop_points(snap, pairs)
         yielding = self._yielding(snap)
@@ -995,11 +1069,47 @@ class PcbfController:
             self._actuate(sim, snap, accel, pending, lc_open, yielding)
         unsafe = self._audit(snap)
         self._remember(snap, pairs, alpha)
-        return self._record(snap, pairs, geo, alpha, a_nom, accel, result, unsafe, yielding)
+        return self._record(snap, pairs, true_geo, alpha, a_nom, accel, result, unsafe, yielding)
+
+    def _perceive(self, snap) -> None:
+        """Where the controlled vehicles perceive the others (:mod:`sumo_pcbf.observation`):
+        ``_seen_centre``, ``_seen_velocity`` and the rows' margin ``_seen_margin`` per vehicle,
+        and each vehicle's message of this step for the estimator."""
+        n = len(snap.ids)
+        if self.perception is None:
+            self._seen_centre, self._seen_velocity = snap.centre, snap.velocity
+            self._seen_margin = np.zeros(n)
+            self._sent = (snap.centre, snap.speed, np.ones(n, dtype=bool))
+        else:
+            seen = self.perception.perceive(self.step_index, snap.uid, snap.centre, snap.heading, snap.speed)
+            self._seen_centre, self._seen_velocity = seen.centre, seen.velocity
+            worst = self.registry.emergency_decel[snap.uid]
+            self._seen_margin = self.observation.margin_m(seen.age, self.dt, worst)
+            self._sent = (seen.sent_centre, seen.sent_speed, seen.sent_ok)
+        if not self.estimate:
+            return
+        # Each vehicle's message speeds by step (NaN: lost), for the speed after a sampled step
+        # and, with noise, the centred estimate of its acceleration.
+        uid = snap.uid
+        if uid.size and int(uid.max()) >= self._speed_ring.shape[0]:
+            grow = max(2 * self._speed_ring.shape[0], int(uid.max()) + 1) - self._speed_ring.shape[0]
+            self._speed_ring = np.pad(self._speed_ring, ((0, grow), (0, 0)))
+            self._speed_ring_step = np.pad(self._speed_ring_step, ((0, grow), (0, 0)), constant_values=-1)
+        col = self.step_index % self._speed_ring.shape[1]
+        self._speed_ring[uid, col] = np.where(self._sent[2], self._sent[1], np.nan)
+        self._speed_ring_step[uid, col] = self.step_index
+
+    def _message_speeds(self, uid: IntArray, steps: IntArray) -> FloatArray:
+        """Message speeds [m/s] of vehicles ``uid`` (m,) at ``steps`` (m, w); NaN where none."""
+        col = steps % self._speed_ring.shape[1]
+        u = np.broadcast_to(uid[:, None], steps.shape)
+        ok = self._speed_ring_step[u, col] == steps
+        return np.where(ok, self._speed_ring[u, col], np.nan)
 
     def _filter(self, snap, pairs, pending, stop_m, row_veh, row_c, row_d, yielding):
         """Nominal accelerations and one batched filter call for every controlled vehicle."""
         ci = snap.controlled.nonzero()[0]
+        self._pair_active = np.zeros(pairs.ego.size, dtype=bool)  # each pair's row bound the answer
         if ci.size == 0:
             return None, np.zeros(0), np.zeros(0)
         reg, uid = self.registry, snap.uid
@@ -1007,6 +1117,9 @@ class PcbfController:
         a_lo, a_hi = reg.a_min[uid[ci]], reg.a_max[uid[ci]]
         # Built directly: every array already has its shape and dtype (build() would check).
         result = self.filter.solve(FilterProblem(a_nom, a_lo, a_hi, row_veh, row_c, row_d))
+        ri = self._row_pairs
+        self._pair_active = np.zeros(pairs.ego.size, dtype=bool)
+        self._pair_active[ri] = result.active[: ri.size]
         # A stopped vehicle cannot brake further: SUMO clamps speed at 0, so command what happens.
         accel = np.maximum(result.accel, -snap.speed[ci] / self.dt)
         c = self.counters
@@ -1043,19 +1156,30 @@ class PcbfController:
         )
 
     def _remember(self, snap, pairs, alpha) -> None:
-        """Keep this step for the estimator of the next one."""
-        for_est = snap.controlled | snap.designated
-        self.prev = _Previous(
-            step=self.step_index,
-            uid=snap.uid,
-            centre=snap.centre,
-            velocity=snap.velocity,
-            heading=snap.heading,
-            speed=snap.speed,
-            length=snap.length,
-            pairs=pairs,
-            alpha=np.where(for_est[:, None], alpha, np.nan),
-        )
+        """Keep this step for the estimator of the steps to come."""
+        if self.estimate:
+            for_est = snap.controlled | snap.designated
+            centre, speed, sent = self._sent
+            self.history.append(
+                _Previous(
+                    step=self.step_index,
+                    uid=snap.uid,
+                    centre=centre,
+                    velocity=speed[:, None] * snap.heading,
+                    heading=snap.heading,
+                    speed=speed,
+                    length=snap.length,
+                    sent=sent,
+                    seen_centre=self._seen_centre,
+                    seen_velocity=self._seen_velocity,
+                    seen_margin=self._seen_margin,
+                    pairs=pairs,
+                    pair_active=self._pair_active,
+                    partners=self._graph_pairs,
+                    alpha=np.where(for_est[:, None], alpha, np.nan),
+                )
+            )
+            del self.history[: -self.sample_lag]
         self.step_index += 1
 
     def _record(self, snap, pairs, geo, alpha, a_nom, accel, result, unsafe, yielding) -> StepRecord:
@@ -1121,18 +1245,29 @@ class PcbfController:
             self.on_step(record)
         return record
 
-    def _update_estimator(self, uid_now: IntArray, speed_now: FloatArray, t: float) -> None:
-        """Feed the estimator last step's samples: every controlled observer o watches each target j
-        it negotiates with (merge and lane-change partners; also its leader with
-        ``estimator.targets = "all"``), interacting with j's leader and merge partners k."""
-        prev = self.prev
-        if prev is None:
+    def _update_estimator(self, t: float) -> None:
+        """Feed the estimator one past step's samples: every controlled observer o watches each
+        target j it negotiated with (merge and lane-change partners; also its leader with
+        ``estimator.targets = "all"``), interacting with j's leader and merge partners k.
+
+        Only what an observer receives is used (:mod:`sumo_pcbf.observation`): j's messages (its
+        centre and speed at the sampled step and its speed one step later), and k as everyone
+        perceived it then (the same broadcast j perceived). With latency ``L`` and a smoothing
+        half-width ``D`` the sampled step is ``L + max(D, 1)`` steps back, so that every message it
+        needs has arrived. The model of j (explicit assumptions, the same for every target): j
+        runs this package's P-CBF at the observer's ``R_safe``, step and row margins (the rule of
+        :func:`row_margin` plus the perception margin against k); its partners are its leader and
+        merge partners from lanes and positions alone (``pairs.conflict_pairs``, no route); its
+        acceleration limits are its vType's. Noisy speeds: j's acceleration is the centred slope of
+        its speeds over ``2D + 1`` steps, and a sample is used only while that shows j braking
+        (beyond ``noise_sigmas`` standard errors, and as far from its vType's hardest braking).
+        """
+        lag = self.sample_lag
+        if len(self.history) < lag:
             return
+        prev = self.history[-lag]
+        tau = prev.step
         reg = self.registry
-        # Realised acceleration of every vehicle still present: (v(t) - v(t-1)) / dt.
-        # Arrays indexed by uid are kept across steps (O(vehicles now), not O(vehicles ever seen)).
-        here = reg.seen_step[prev.uid] == self.step_index
-        a_real = np.where(here, (reg.speed_now[prev.uid] - prev.speed) / self.dt, np.nan)  # NaN: gone
         p = prev.pairs
         watched = (p.kind == KIND_MERGE) | (p.kind == KIND_LANE_CHANGE)
         if self.scenario.estimator.targets == "all":
@@ -1140,11 +1275,12 @@ class PcbfController:
         obs_mask = reg.controlled[prev.uid[p.ego]] & watched
         if not obs_mask.any():
             return
-        # Partners of each target: its LEADER and MERGE pairs.
-        part = ((p.kind == KIND_LEADER) | (p.kind == KIND_MERGE)).nonzero()[0]
-        order = part[np.argsort(p.ego[part], kind="stable")]
+        # Partners of each target: its LEADER and MERGE pairs, from lanes and positions alone.
+        g_pairs = prev.partners
+        part = ((g_pairs.kind == KIND_LEADER) | (g_pairs.kind == KIND_MERGE)).nonzero()[0]
+        order = part[np.argsort(g_pairs.ego[part], kind="stable")]
         n_prev = prev.uid.size
-        counts = np.bincount(p.ego[order], minlength=n_prev)
+        counts = np.bincount(g_pairs.ego[order], minlength=n_prev)
         starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
         obs_pairs = obs_mask.nonzero()[0]
         tgt = p.other[obs_pairs]
@@ -1155,39 +1291,62 @@ class PcbfController:
         j_rep = np.repeat(tgt, reps)
         offs = np.arange(reps.sum()) - np.repeat(np.cumsum(reps) - reps, reps)
         pk = order[np.repeat(starts[tgt], reps) + offs]
-        k_rep = p.other[pk]
-        ok = np.isfinite(a_real[j_rep])
-        o_rep, j_rep, k_rep, pk = o_rep[ok], j_rep[ok], k_rep[ok], pk[ok]
+        k_rep = g_pairs.other[pk]
+        uj_all = prev.uid[j_rep]
+        d = self.smoothing_steps
+        window = tau + np.concatenate([[1], self.gate_offsets])  # the next speed, then the gate's
+        speeds = self._message_speeds(uj_all, np.broadcast_to(window, (uj_all.size, window.size)))
+        v_next, speeds = speeds[:, 0], speeds[:, 1:]
+        a_real = (v_next - prev.speed[j_rep]) / self.dt  # j's speed change over the step
+        ok = np.isfinite(a_real) & prev.sent[j_rep]
+        o_rep, j_rep, k_rep, pk, a_real = o_rep[ok], j_rep[ok], k_rep[ok], pk[ok], a_real[ok]
+        v_next, speeds = v_next[ok], speeds[ok]
         if not o_rep.size:
             return
-        projected = p.kind[pk] == KIND_LANE_CHANGE
-        g = pair_geometry(prev.centre, prev.heading, prev.length, self.r_safe, j_rep, k_rep, projected)
-        xj, xk, r = g.x_i, g.x_j, g.r
+        projected = g_pairs.kind[pk] == KIND_LANE_CHANGE
+        g = pair_geometry(
+            prev.centre, prev.heading, prev.length, self.r_safe, j_rep, k_rep, projected, prev.seen_centre
+        )
+        # The radius j's rows used against k: its R_safe rule, the row margin, the perception margin.
+        r_rows = g.r + self.row_margin + prev.seen_margin[k_rep]
+        obs = self.observation
         s = style_samples(
-            xj,
+            g.x_i,
             prev.velocity[j_rep],
             prev.heading[j_rep],
-            a_real[j_rep],
-            xk,
-            prev.velocity[k_rep],
-            r + self.row_margin,  # the radius j's rows use
+            a_real,
+            g.x_j,
+            prev.seen_velocity[k_rep],
+            r_rows,
             self.dt,
+            obs.position_noise_m,
+            obs.speed_noise_mps,
         )
         uj = prev.uid[j_rep]
-        ctrl_j = reg.controlled[uj]
-        lo = np.where(ctrl_j, reg.a_min[uj], -reg.decel[uj])
-        hi = np.where(ctrl_j, reg.a_max[uj], reg.accel[uj])
-        sat = StyleEstimator.saturated(a_real[j_rep], lo, hi, self.estimator.config.saturation_tol)
-        # A target coasting at exactly zero acceleration is cruising, not yielding to anyone; at
-        # 0.01 s steps a few such samples can fit q weights to 1e-9 by accident.
-        sat |= np.abs(a_real[j_rep]) < 1e-9
-        # A target that came to a stop could not brake as hard as its rows asked (SUMO keeps v >= 0).
-        sat |= reg.speed_now[uj] <= 1e-9
-        # Settled on its boundary (h within the rows' margin band): y is the discrete-time residual
-        # of steady following, not a style; such samples only pile up at one h.
-        sat |= s.h < (r + self.row_margin) ** 2 - r**2
+        cfg = self.estimator.config
+        r_true = r_rows - self.row_margin
+        sat = unusable_samples(
+            a_real,
+            v_next,
+            s.h,
+            r_rows**2 - r_true**2,
+            -reg.decel[uj],  # the vType's limits, whoever drives it
+            reg.accel[uj],
+            cfg.saturation_tol,
+            cfg.noise_sigmas,
+            gate_slopes(speeds, self.gate_offsets, self.dt) if d else None,
+            gate_slope_se(obs.speed_noise_mps, self.gate_offsets, self.dt),
+            obs.speed_noise_mps,
+        )
+        if obs.noisy:
+            # The observer is the target's partner and its own row for the target bound: the
+            # target's samples then follow the observer's own kappa to within O(a dt), which noise
+            # hides (a *mirrored* estimate). The observer knows its own rows; it drops them.
+            n_prev = prev.uid.size
+            bound = np.unique(p.ego[prev.pair_active].astype(np.int64) * n_prev + p.other[prev.pair_active])
+            sat |= (k_rep == o_rep) & np.isin(o_rep.astype(np.int64) * n_prev + j_rep, bound)
         slots = self.estimator.slots(prev.uid[o_rep], uj)
-        report = self.estimator.update(slots, s.h, s.y, sat, s.scale)
+        report = self.estimator.update(slots, s.h, s.y, sat, s.scale, s.noise)
         self.counters["estimator_samples"] += int(o_rep.size)
         self.counters["estimator_accepted"] += int(np.count_nonzero(report.accepted))
         if report.updated_slots.size:
@@ -1195,13 +1354,13 @@ class PcbfController:
             up = report.updated_slots
             tgt_uid = self.estimator._target[up]
             reg.prev_pos[prev.uid] = np.arange(prev.uid.size)
-            reg.prev_pos_step[prev.uid] = self.step_index
+            reg.prev_pos_step[prev.uid] = tau
             true_alpha = np.full((up.size, self.q), np.nan)
-            has = reg.controlled[tgt_uid] & (reg.prev_pos_step[tgt_uid] == self.step_index)
+            has = reg.controlled[tgt_uid] & (reg.prev_pos_step[tgt_uid] == tau)
             true_alpha[has] = prev.alpha[reg.prev_pos[tgt_uid[has]]]
             self.estimate_log.append(
                 (
-                    np.full(up.size, t - self.dt),
+                    np.full(up.size, t),  # when the observer has it (the sample is lag steps older)
                     self.estimator._observer[up].copy(),
                     tgt_uid.copy(),
                     self.estimator.samples_used(up),

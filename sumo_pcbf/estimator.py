@@ -71,15 +71,42 @@ FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 BoolArray = NDArray[np.bool_]
 
-__all__ = ["EstimatorConfig", "StyleEstimator", "StyleSamples", "UpdateReport", "style_samples"]
+__all__ = [
+    "EstimatorConfig",
+    "SampleNoise",
+    "StyleEstimator",
+    "StyleSamples",
+    "UpdateReport",
+    "style_samples",
+    "unusable_samples",
+]
 
 
 class StyleSamples(NamedTuple):
-    """Regression samples of target ``j`` against partner ``k``, as ``j`` computes them."""
+    """Regression samples of target ``j`` against partner ``k``, as ``j`` computes them, with the
+    moments of their observation noise (zero for exact observations)."""
 
     h: FloatArray  # [m^2] barrier h_jk
     y: FloatArray  # [m^2/s] -hdot_jk
     scale: FloatArray  # [m^2/s] size of the terms y is the difference of (its rounding scale)
+    var_y: FloatArray | float = 0.0  # [m^4/s^2] variance of y from the noise of j's observed state
+    var_h: FloatArray | float = 0.0  # [m^4] variance of h
+    cov_yh: FloatArray | float = 0.0  # [m^4/s] their covariance (both move with j's position error)
+
+    @property
+    def noise(self) -> SampleNoise | None:
+        """The noise moments for :meth:`StyleEstimator.update` (``None`` when exact)."""
+        if not (np.any(self.var_y) or np.any(self.var_h)):
+            return None
+        return SampleNoise(self.var_y, self.var_h, self.cov_yh)
+
+
+class SampleNoise(NamedTuple):
+    """Variances of a sample's ``y`` and ``h`` and their covariance (see :func:`style_samples`)."""
+
+    var_y: FloatArray | float
+    var_h: FloatArray | float
+    cov_yh: FloatArray | float
 
 
 def style_samples(
@@ -91,6 +118,8 @@ def style_samples(
     v_k: ArrayLike,
     r_safe: ArrayLike,
     dt: float,
+    position_noise_m: float = 0.0,
+    speed_noise_mps: float = 0.0,
 ) -> StyleSamples:
     """Regression samples ``(h_jk, y_jk = -hdot_jk)`` as target ``j`` computes them.
 
@@ -98,6 +127,16 @@ def style_samples(
     acceleration over the step [m/s^2]; ``dt`` the control step [s]. ``scale = 2 |dx| (|v_j'| +
     |v_k|)`` bounds the terms whose difference is ``y``: where ``y`` is tiny next to it (steady
     following at the boundary), ``y`` is mostly rounding and the estimator does not use it.
+
+    Noise. ``x_k, v_k`` are taken to be what ``j`` itself perceived of ``k`` (the same broadcast
+    message the observer receives), so the observation error is ``j``'s alone: its position has
+    independent Gaussian errors of ``position_noise_m`` [m] per axis and its speed after the step
+    ``|v_j'|`` one of ``speed_noise_mps`` [m/s]. To first order, with ``g = v_j' - v_k``,
+
+        dy = -2 (dx_err . g) - 2 (dx . e_j) dv_err,     dh = 2 (dx . dx_err),
+
+    so ``var_y = 4 s_x^2 |g|^2 + 4 s_v^2 (dx . e_j)^2``, ``var_h = 4 s_x^2 |dx|^2`` and
+    ``cov_yh = -4 s_x^2 (dx . g)``.
     """
     dx = np.asarray(x_j, dtype=np.float64) - np.asarray(x_k, dtype=np.float64)
     e_j = np.asarray(heading_j, dtype=np.float64)
@@ -107,7 +146,86 @@ def style_samples(
     y = -2.0 * np.einsum("...k,...k->...", dx, v_next - v_k)
     dist = np.sqrt(np.einsum("...k,...k->...", dx, dx))
     scale = 2.0 * dist * (np.linalg.norm(v_next, axis=-1) + np.linalg.norm(v_k, axis=-1))
-    return StyleSamples(h, y, scale)
+    if not (position_noise_m > 0 or speed_noise_mps > 0):
+        return StyleSamples(h, y, scale)
+    g = v_next - v_k
+    sx2, sv2 = float(position_noise_m) ** 2, float(speed_noise_mps) ** 2
+    along = np.einsum("...k,...k->...", dx, e_j)
+    var_y = 4.0 * sx2 * np.einsum("...k,...k->...", g, g) + 4.0 * sv2 * along**2
+    var_h = 4.0 * sx2 * dist**2
+    cov_yh = -4.0 * sx2 * np.einsum("...k,...k->...", dx, g)
+    return StyleSamples(h, y, scale, var_y, var_h, cov_yh)
+
+
+NOISY_CONTRADICTIONS = 5
+"""Noisy samples above an estimate in a row (no other usable sample of the pair in between) that
+contradict it."""
+
+NOISY_SATURATION_MARGIN = 1.0
+"""[m/s^2] with noisy speeds, a sample whose short-window acceleration is within this of the
+target's hardest braking counts as saturated (binding rows rarely brake that hard; measured on the
+paper's prediction trials at 0.01 m noise: saturation onsets otherwise leaked into the fits)."""
+
+
+def unusable_samples(
+    a_step: ArrayLike,
+    v_next: ArrayLike,
+    h: ArrayLike,
+    settle_band_m2: ArrayLike,
+    a_lo: ArrayLike,
+    a_hi: ArrayLike,
+    saturation_tol: float,
+    noise_sigmas: float = 3.0,
+    a_smooth: ArrayLike | None = None,
+    a_smooth_se: ArrayLike = 0.0,
+    speed_noise_mps: float = 0.0,
+) -> BoolArray:
+    """Samples the estimator must not use, judged from the observations alone.
+
+    ``a_step`` [m/s^2]: the target's speed change over the sampled step / dt; ``v_next`` [m/s] its
+    speed after it; ``h`` [m^2] the sample's barrier and ``settle_band_m2`` the band above 0 in
+    which a target settled on its boundary sits; ``a_lo, a_hi`` its vType's acceleration limits.
+
+    Exact observations: a target at a limit (within ``saturation_tol``), coasting at exactly zero
+    acceleration (cruising, not yielding: at 0.01 s steps a few such samples fit q weights to 1e-9
+    by accident), stopped (it could not brake as hard as its rows asked: SUMO keeps ``v >= 0``),
+    or settled on its boundary (``y`` is then the discrete-time residual of steady following).
+
+    Noisy speeds (``a_smooth`` (s, 4): the target's acceleration estimated over a window around
+    the step, over its half before the step, over a short window on the step and over its half
+    after, with standard errors ``a_smooth_se`` (4,), :func:`sumo_pcbf.observation.gate_slopes`):
+    only braking is told apart from free driving, so a sample is used only while the window's and
+    its first half's accelerations are below ``-band`` (a binding row against a vehicle the target
+    closes on slows it down) and neither the short window's nor the last half's is within
+    ``max(band, NOISY_SATURATION_MARGIN)`` of ``a_lo``, with ``band =
+    noise_sigmas * se + saturation_tol``; a target counts as stopped below ``noise_sigmas *
+    speed_noise_mps``.
+    """
+    a_step = np.asarray(a_step, dtype=np.float64)
+    v_next = np.asarray(v_next, dtype=np.float64)
+    if a_smooth is None:
+        out = StyleEstimator.saturated(a_step, a_lo, a_hi, saturation_tol)
+        out |= np.abs(a_step) < 1e-9
+    else:
+        # Columns: the whole window, the half before the step, a short window on the step, the
+        # half after it.
+        a_s = np.asarray(a_smooth, dtype=np.float64).reshape(-1, 4)
+        se = np.asarray(a_smooth_se, dtype=np.float64).reshape(-1)
+        band = noise_sigmas * se + saturation_tol
+        # Braking over the window and already before the step: a window that straddles the
+        # onset of braking (cruising, then a row binds) would pass on the whole window alone.
+        braking = (a_s[:, 0] < -band[0]) & (a_s[:, 1] < -band[1])
+        # At the hardest braking on the step itself (a saturated target's row does not hold).
+        # The short window still blurs the onset of saturation over its length, hence at least
+        # NOISY_SATURATION_MARGIN from the limit.
+        lo = np.asarray(a_lo, dtype=np.float64).reshape(-1)
+        at_limit = a_s[:, 2] <= lo + max(band[2], NOISY_SATURATION_MARGIN)
+        # About to brake at the limit: the onset of saturation, which the short window blurs.
+        at_limit |= a_s[:, 3] <= lo + max(band[3], NOISY_SATURATION_MARGIN)
+        out = ~braking | at_limit | ~np.all(np.isfinite(a_s), axis=1)
+    out |= v_next <= max(1e-9, noise_sigmas * speed_noise_mps)
+    out |= np.asarray(h) < np.asarray(settle_band_m2)
+    return out
 
 
 @dataclass(frozen=True)
@@ -125,6 +243,13 @@ class EstimatorConfig:
     max_partners : largest number of partners per target and step that establishing a pair
         untangles (its seeds take every 1st, 2nd, ... newest sample).
     converge_tol, converge_updates : the convergence criterion (see the module docstring).
+    noise_sigmas : with noisy observations, how many standard deviations of a sample's
+        noise-propagated residual still count as on the envelope.
+    converge_rel_se : with noisy observations, the largest relative standard error of the
+        estimated ``kappa`` at ``reference_h`` at which an estimate may count as converged.
+    reference_h : [m^2] where the estimate's uncertainty is judged: the barrier value the
+        estimate is used at (the adaptive rule's reference gap); ``None``: each pair's own
+        ``h_ref`` (the middle of its data).
     """
 
     q: int = 3
@@ -137,6 +262,9 @@ class EstimatorConfig:
     max_partners: int = 3
     converge_tol: float = 1e-6
     converge_updates: int = 3
+    noise_sigmas: float = 3.0
+    converge_rel_se: float = 0.02
+    reference_h: float | None = None
 
     def __post_init__(self) -> None:
         if not (isinstance(self.q, int) and 1 <= self.q <= 6):
@@ -157,6 +285,12 @@ class EstimatorConfig:
             raise ValueError(f"converge_tol must be > 0, got {self.converge_tol!r}")
         if not (isinstance(self.converge_updates, int) and self.converge_updates >= 1):
             raise ValueError(f"converge_updates must be an integer >= 1, got {self.converge_updates!r}")
+        if not self.noise_sigmas > 0:
+            raise ValueError(f"noise_sigmas must be > 0, got {self.noise_sigmas!r}")
+        if not 0 < self.converge_rel_se < 1:
+            raise ValueError(f"converge_rel_se must be in (0, 1), got {self.converge_rel_se!r}")
+        if self.reference_h is not None and not self.reference_h > 0:
+            raise ValueError(f"reference_h must be > 0 or None, got {self.reference_h!r}")
 
 
 @dataclass(frozen=True)
@@ -216,6 +350,38 @@ def _solve_lower_transposed(R: FloatArray, w: FloatArray) -> FloatArray:
     return u
 
 
+def _nonneg_solve(R: FloatArray, r: FloatArray) -> FloatArray:
+    """``argmin ||R theta - r||`` subject to ``theta >= 0`` for a stack of small systems.
+
+    A P-CBF style has non-negative weights. Exact data meet that by themselves; noisy data over a
+    narrow range of ``h`` do not (nearly collinear features: large weights of opposite signs that
+    cancel where the data are and blow up elsewhere). Every support of the weights is tried (``2^q
+    - 1`` of them, ``q <= 6``), each by its normal equations, and the best non-negative one kept.
+    """
+    m, q = r.shape
+    best = np.zeros((m, q))
+    best_cost = np.einsum("sk,sk->s", r, r)  # theta = 0
+    for mask in range(1, 2**q):
+        cols = [p for p in range(q) if mask >> p & 1]
+        Rs = R[:, :, cols]
+        G = np.einsum("skp,skq->spq", Rs, Rs)
+        b = np.einsum("skp,sk->sp", Rs, r)
+        with np.errstate(all="ignore"):
+            try:
+                th = np.linalg.solve(G, b[..., None])[..., 0]
+            except np.linalg.LinAlgError:
+                continue
+        resid = np.einsum("skp,sp->sk", Rs, th) - r
+        cost = np.einsum("sk,sk->s", resid, resid)
+        better = np.all(th >= 0, axis=1) & np.isfinite(cost) & (cost < best_cost)
+        if better.any():
+            full = np.zeros((int(better.sum()), q))
+            full[:, cols] = th[better]
+            best[better] = full
+            best_cost[better] = cost[better]
+    return best
+
+
 class StyleEstimator:
     """Style estimates for many (observer, target) pairs, updated in one vectorised call per step.
 
@@ -242,11 +408,15 @@ class StyleEstimator:
             "r": (cap, q),
             "theta": (cap, q),
             "h_ref": (cap,),
+            "rel_se": (cap,),
             "n_used": (cap,),
             "established": (cap,),
+            "noisy": (cap,),
+            "above_run": (cap,),
             "stable": (cap,),
             "buf_h": (cap, w),
             "buf_y": (cap, w),
+            "buf_s": (cap, w),
             "buf_n": (cap,),
             "buf_pos": (cap,),
             "since": (cap,),
@@ -262,6 +432,8 @@ class StyleEstimator:
             "since": np.int64,
             "wait": np.int64,
             "established": bool,
+            "noisy": bool,
+            "above_run": np.int64,
             "observer": np.int64,
             "target": np.int64,
         }
@@ -345,10 +517,12 @@ class StyleEstimator:
     def forget(self, slots: ArrayLike) -> None:
         """Reset the given pairs to no data (their slots stay assigned to the same pairs)."""
         s = np.asarray(slots, dtype=np.intp)
-        for name in ("R", "r", "theta", "h_ref", "n_used", "stable", "buf_n", "buf_pos", "since"):
+        names = ("R", "r", "theta", "h_ref", "rel_se", "n_used", "stable", "buf_n", "buf_pos", "since")
+        for name in (*names, "above_run"):
             getattr(self, "_" + name)[s] = 0
         self._R[s] = np.sqrt(self.config.ridge) * np.eye(self.config.q)
         self._established[s] = False
+        self._noisy[s] = False
         self._wait[s] = self.config.q + 1
 
     # -- update ------------------------------------------------------------------------------
@@ -359,12 +533,14 @@ class StyleEstimator:
         y: ArrayLike,
         saturated: ArrayLike | None = None,
         scale: ArrayLike | None = None,
+        noise: SampleNoise | None = None,
     ) -> UpdateReport:
         """Feed one step's samples; several samples may belong to one slot.
 
-        ``h`` [m^2], ``y = -hdot`` [m^2/s] and ``scale`` from :func:`style_samples`; ``saturated``
-        (bool) marks samples where the target was at an acceleration limit (see
-        :meth:`saturated`). Samples with ``y < significance * scale`` are dropped as rounding.
+        ``h`` [m^2], ``y = -hdot`` [m^2/s], ``scale`` and ``noise`` (the samples' noise moments,
+        ``None`` for exact observations) from :func:`style_samples`; ``saturated`` (bool) marks
+        samples where the target was at an acceleration limit (see :meth:`saturated`). Samples
+        with ``y < significance * scale`` are dropped as rounding.
         """
         cfg = self.config
         q = cfg.q
@@ -383,6 +559,8 @@ class StyleEstimator:
         if not gated.any():
             return UpdateReport(accepted, gated, np.zeros(0, dtype=np.intp))
 
+        if noise is not None:
+            gated &= self._most_binding(slots, h, y, gated)
         gi = gated.nonzero()[0]
         gs, gh, gy = slots[gi], h[gi], y[gi]
         # A pair's reference h is its first informative sample's h.
@@ -390,37 +568,53 @@ class StyleEstimator:
         if fresh.any():
             first_slot, first_idx = np.unique(gs[fresh], return_index=True)
             self._h_ref[first_slot] = gh[fresh][first_idx]
+        gt = self._tolerance_scale(gs, gh, gy, noise, gi, h.size)
+        if noise is not None:
+            self._noisy[gs] = True
         order, rank, first = _group_ranks(gs)
         # Targets met with several partners in one step need strided seeds (see _establish).
         self._partners_seen = max(self._partners_seen, int(rank.max(initial=0)) + 1)
-        self._push(gs, gh, gy, order, rank, first)
+        self._push(gs, gh, gy, gt, order, rank, first)
 
         est = self._established[gs]
         frozen = est & (self._stable[gs] >= cfg.converge_updates)
         learning = est & ~frozen
         href = self._h_ref[gs]
         z = _powers(gh / href, q)
-        yn = gy / href
+        yn, tn = gy / href, gt / href
         rel = np.full(gi.size, np.inf)
         if frozen.any():
             # A converged estimate is frozen (the paper's Algorithm 1 stops learning then);
-            # samples only monitor it: relative residual against the estimate.
+            # samples only monitor it: residual against the estimate, in tolerance units.
             sf = gs[frozen]
-            rel[frozen] = 1.0 - np.einsum("sq,sq->s", z[frozen], self._theta[sf]) / yn[frozen]
+            rel[frozen] = (yn[frozen] - np.einsum("sq,sq->s", z[frozen], self._theta[sf])) / tn[frozen]
         if learning.any():
-            # Standardised prediction error of the weighted row w = z / y against the pair's
+            # Standardised prediction error of the weighted row w = z / t against the pair's
             # fit: e / sqrt(1 + w^T S^-1 w). It is the rise in the fit's residual norm if the
             # sample joined, so a binding sample passes even where the estimate extrapolates
             # poorly (a direction the data have not pinned down yet), and any other fails.
             se = gs[learning]
-            wz = z[learning] / yn[learning, None]
-            e = 1.0 - np.einsum("sq,sq->s", wz, self._theta[se])
+            wz = z[learning] / tn[learning, None]
+            e = yn[learning] / tn[learning] - np.einsum("sq,sq->s", wz, self._theta[se])
             u = _solve_lower_transposed(self._R[se], wz)
             rel[learning] = e / np.sqrt(1.0 + np.einsum("sq,sq->s", u, u))
+            # A noisy sample above the estimate itself contradicts it, however poorly the fit
+            # knows that h: the binding samples are the envelope, so a fit below one of them
+            # was made of rows that did not bind (the standardised error would let it in).
+            noisy = gt[learning] > gy[learning] * (1.0 + 1e-9)
+            rel[learning] = np.where(noisy & (e > cfg.envelope_tol), e, rel[learning])
         on_env = learning & (np.abs(rel) <= cfg.envelope_tol)
         monitored = frozen & (np.abs(rel) <= cfg.envelope_tol)
         accepted[gi[monitored]] = True
         above = est & (rel > cfg.envelope_tol)
+        noisy_sample = gt > gy * (1.0 + 1e-9)
+        if noisy_sample.any():
+            # A noisy sample above the estimate contradicts it only as part of a run: a single
+            # one is more likely a saturated step the gates let through (the onset of braking at
+            # the limit) than a change of style, which persists.
+            self._above_run[gs[~above]] = 0  # a gated sample on or below the estimate ends a run
+            np.add.at(self._above_run, gs[above & noisy_sample], 1)
+            above &= ~noisy_sample | (self._above_run[gs] >= NOISY_CONTRADICTIONS)
 
         touched = []
         if on_env.any():
@@ -432,8 +626,8 @@ class StyleEstimator:
                 self._rescale(moved, gh[on_env][drift][first])
                 href = self._h_ref[gs]
                 z = _powers(gh / href, q)
-                yn = gy / href
-            self._rotate_in(s_on, z[on_env] / yn[on_env, None], rank[on_env])
+                yn, tn = gy / href, gt / href
+            self._rotate_in(s_on, z[on_env] / tn[on_env, None], yn[on_env] / tn[on_env], rank[on_env])
             np.add.at(self._n_used, s_on, 1)
             accepted[gi[on_env]] = True
             touched.append(s_on if rank.max(initial=0) == 0 else np.unique(s_on))
@@ -467,6 +661,57 @@ class StyleEstimator:
             self._solve(updated)
         return UpdateReport(accepted, gated, updated)
 
+    def _most_binding(self, slots: IntArray, h: FloatArray, y: FloatArray, gated: BoolArray) -> BoolArray:
+        """With noisy samples, one sample per pair and step: the partner whose row is nearest to
+        binding, ``y - kappa(h)`` largest (``y / h`` before the pair has an estimate). A target has
+        one row binding at a time; its other partners' samples lie below the envelope by less
+        than the noise can tell apart when they are near, and would bias the fit."""
+        score = np.full(h.size, -np.inf)
+        g = gated.nonzero()[0]
+        gs = slots[g]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            sc = y[g] / h[g]
+            est = self._established[gs]
+            if est.any():
+                se = gs[est]
+                z = _powers(h[g][est] / self._h_ref[se], self.config.q)
+                kap = np.einsum("sq,sq->s", z, self._theta[se]) * self._h_ref[se]
+                sc[est] = (y[g][est] - kap) / np.maximum(y[g][est], 1e-300)
+        score[g] = sc
+        best = np.full(self._cap, -np.inf)
+        np.maximum.at(best, gs, score[g])
+        keep = np.zeros(h.size, dtype=bool)
+        keep[g] = score[g] >= best[gs]
+        return keep
+
+    def _tolerance_scale(
+        self, gs: IntArray, gh: FloatArray, gy: FloatArray, noise: SampleNoise | None, gi: IntArray, n: int
+    ) -> FloatArray:
+        """Each sample's tolerance scale ``t`` [m^2/s]: a residual counts as on the envelope while
+        ``|y - kappa(h)| <= envelope_tol * t``, and rows enter the fit with weight ``1 / t``.
+
+        Exact observations: ``t = y`` (relative residuals; only rounding separates a binding
+        sample from the envelope). Noisy ones: ``t^2 = y^2 + (k / envelope_tol)^2 var(e)`` with
+        ``k = noise_sigmas`` and ``var(e) = var_y - 2 kappa' cov_yh + kappa'^2 var_h`` the
+        variance of the residual ``e = y - kappa(h)`` propagated from the observation noise
+        (``kappa'`` from the pair's estimate, ``y / h`` before it has one): a sample is accepted
+        within ``k`` of its own standard deviations, and a noisier sample weighs less.
+        """
+        if noise is None:
+            return gy
+        var_y, var_h, cov = (np.broadcast_to(np.asarray(v, dtype=np.float64), (n,))[gi] for v in noise)
+        slope = gy / gh
+        est = self._established[gs]
+        if est.any():
+            se = gs[est]
+            ratio = gh[est] / self._h_ref[se]
+            powers = _powers(ratio, self.config.q) / ratio[:, None]  # (h / h_ref)^(2p-2)
+            odd = 2.0 * np.arange(self.config.q) + 1.0
+            slope[est] = np.einsum("sq,sq->s", powers * odd, self._theta[se])
+        var_e = np.maximum(var_y - 2.0 * slope * cov + slope**2 * var_h, 0.0)
+        k = self.config.noise_sigmas / self.config.envelope_tol
+        return np.sqrt(gy * gy + k * k * var_e)
+
     def _rescale(self, slots: IntArray, new_href: FloatArray) -> None:
         """Express pairs in new units ``h_ref -> new_href`` without losing their information.
 
@@ -483,8 +728,9 @@ class StyleEstimator:
         self._theta[slots] = self._theta[slots] * D / ratio[:, None]
         self._h_ref[slots] = new_href
 
-    def _rotate_in(self, slots: IntArray, w: FloatArray, rank: IntArray) -> None:
-        """Add weighted rows ``(w, 1)`` to the square-root information ``(R, r)`` by Givens rotations.
+    def _rotate_in(self, slots: IntArray, w: FloatArray, target: FloatArray, rank: IntArray) -> None:
+        """Add weighted rows ``(w, target)`` to the square-root information ``(R, r)`` by Givens
+        rotations (``target`` is 1 for exact samples, whose rows are weighted by ``1 / y``).
 
         Samples of one slot are applied in turn, grouped by their ``rank`` within the slot.
         """
@@ -495,7 +741,7 @@ class StyleEstimator:
             R = self._R[sl]
             r = self._r[sl]
             zz = w[sel].copy()
-            yy = np.ones(zz.shape[0])
+            yy = target[sel].copy()
             for p in range(q):
                 # R's diagonal never vanishes (the ridge floor), so the rotation is defined.
                 a, bz = R[:, p, p], zz[:, p]
@@ -515,6 +761,7 @@ class StyleEstimator:
         gs: IntArray,
         gh: FloatArray,
         gy: FloatArray,
+        gt: FloatArray,
         order: IntArray,
         rank: IntArray,
         first: BoolArray,
@@ -524,6 +771,7 @@ class StyleEstimator:
         pos = (self._buf_pos[gs] + rank) % w
         self._buf_h[gs, pos] = gh
         self._buf_y[gs, pos] = gy
+        self._buf_s[gs, pos] = gt
         so = gs[order]
         starts = first.nonzero()[0]
         u = so[starts]
@@ -553,29 +801,42 @@ class StyleEstimator:
         cols = (newest[:, None] - np.arange(w)[None, :]) % w
         hb = np.take_along_axis(self._buf_h[cand], cols, axis=1)
         yb = np.take_along_axis(self._buf_y[cand], cols, axis=1)
+        tb = np.take_along_axis(self._buf_s[cand], cols, axis=1)
         valid = np.arange(w)[None, :] < n_buf[:, None]
         hb = np.where(valid, hb, 1.0)
         yb = np.where(valid, yb, 1.0)
+        tb = np.where(valid, tb, 1.0)
         # Units of each fit: the geometric mean of the buffered h keeps every z_p near 1.
         href = np.exp(np.sum(np.where(valid, np.log(hb), 0.0), axis=1) / np.maximum(n_buf, 1))
         z = _powers(hb / href[:, None], q)  # (C, W, q)
         yn = yb / href[:, None]
-        ridge_rows = np.broadcast_to(np.sqrt(cfg.ridge) * np.eye(q), (cand.size, q, q))
+        tn = tb / href[:, None]
+        # The ridge acts in the units of the data's rows: y / t is 1 for exact samples, about
+        # envelope_tol * y / (k sigma) for noisy ones (whose rows carry that much less weight).
+        with np.errstate(all="ignore"):
+            row_scale = np.nanmedian(np.where(valid, yb / tb, np.nan), axis=1)
+        row_scale = np.where(np.isfinite(row_scale), row_scale, 1.0)
+        ridge_rows = np.sqrt(cfg.ridge) * np.eye(q) * row_scale[:, None, None]
+        noisy = np.any(valid & (tb > yb * (1.0 + 1e-9)), axis=1)
 
         def fit(idx: IntArray, keep: BoolArray):
-            # Rows weighted by 1/y: relative residuals, as y spans decades along with h.
-            zk = np.where(keep[:, :, None], z[idx] / yn[idx, :, None], 0.0)
+            # Rows weighted by 1/t (1/y for exact samples): relative residuals, as y spans
+            # decades along with h.
+            zk = np.where(keep[:, :, None], z[idx] / tn[idx, :, None], 0.0)
             Q, R = np.linalg.qr(np.concatenate([zk, ridge_rows[idx]], axis=1))
-            r = Q[:, :w, :].sum(axis=1, where=keep[:, :, None])
+            target = np.where(keep, yn[idx] / tn[idx], 0.0)
+            r = np.einsum("cwq,cw->cq", Q[:, :w, :], target)
             theta = np.linalg.solve(R, r[..., None])[..., 0]
-            rel = (yn[idx] - np.einsum("cwq,cq->cw", z[idx], theta)) / np.abs(yn[idx])
+            if noisy[idx].any():
+                theta[noisy[idx]] = _nonneg_solve(R[noisy[idx]], r[noisy[idx]])
+            rel = (yn[idx] - np.einsum("cwq,cq->cw", z[idx], theta)) / np.abs(tn[idx])
             # No sign test on theta: over a narrow range of h its components are barely
             # identifiable and rounding makes zero weights slightly negative.
             exact = np.all(~keep | (np.abs(rel) <= cfg.envelope_tol), axis=1)
             # The binding samples are the upper envelope of the data (kappa(h) >= y for all): a
             # fit with a buffered sample above it came from rows that did not bind.
             exact &= ~np.any(valid[idx] & (rel > cfg.envelope_tol), axis=1)
-            return exact, R, r
+            return exact, R, r, rel
 
         ok = np.zeros(cand.size, dtype=bool)
         keep = np.zeros((cand.size, w), dtype=bool)
@@ -588,33 +849,49 @@ class StyleEstimator:
             for stride in range(1, min(cfg.max_partners, self._partners_seen) + 1)
             for offset in range(stride)
         ]
+        # Noisy samples (a tolerance scale above y): q + 1 of them fit any smooth curve, and a fit
+        # that few pin down extrapolates wildly. Fit every buffered sample instead and drop, in
+        # turn, those significantly below the fit (rows that did not bind); the fit stands if at
+        # least 2 q samples remain, all within tolerance and none of the buffer above it.
+        nz = noisy.nonzero()[0]
+        if nz.size:
+            trial = valid[nz].copy()
+            for _ in range(8):
+                exact, R, r, rel = fit(nz, trial)
+                trial &= rel >= -cfg.envelope_tol
+            exact, R, r, _ = fit(nz, trial)
+            exact &= trial.sum(axis=1) >= 2 * q
+            won = nz[exact]
+            ok[won] = True
+            keep[won] = trial[exact]
+            fit_R[won], fit_r[won] = R[exact], r[exact]
         for pos in seeds:
-            idx = (~ok & (n_buf > pos[-1])).nonzero()[0]
+            idx = (~ok & ~noisy & (n_buf > pos[-1])).nonzero()[0]
             if not idx.size:
                 continue
             seed = np.zeros((idx.size, w), dtype=bool)
             seed[:, pos] = True
-            exact, R, r = fit(idx, seed)
+            exact, R, r, _ = fit(idx, seed)
             won = idx[exact]
             ok[won] = True
             keep[won] = seed[exact]
             fit_R[won], fit_r[won] = R[exact], r[exact]
-        idx = ok.nonzero()[0]
+        idx = (ok & ~noisy).nonzero()[0]
         if idx.size:
             # Grow each seed fit in one step: every buffered sample whose standardised prediction
             # error against the seed fit is within tolerance joins, and the joint fit is kept if
             # it is still exact (else the seed fit stays).
             R = fit_R[idx]
             theta = np.linalg.solve(R, fit_r[idx][..., None])[..., 0]
-            wz = z[idx] / yn[idx, :, None]
-            e = 1.0 - np.einsum("cwq,cq->cw", wz, theta)
+            wz = z[idx] / tn[idx, :, None]
+            e = yn[idx] / tn[idx] - np.einsum("cwq,cq->cw", wz, theta)
             u = np.linalg.solve(np.swapaxes(R, 1, 2), np.swapaxes(wz, 1, 2))
             std = e / np.sqrt(1.0 + np.einsum("cqw,cqw->cw", u, u))
             trial = keep[idx] | (valid[idx] & (np.abs(std) <= cfg.envelope_tol))
             grown = np.any(trial & ~keep[idx], axis=1)
             if grown.any():
                 g = idx[grown]
-                exact, R2, r2 = fit(g, trial[grown])
+                exact, R2, r2, _ = fit(g, trial[grown])
                 keep[g[exact]] = trial[grown][exact]
                 fit_R[g[exact]], fit_r[g[exact]] = R2[exact], r2[exact]
         s = cand[ok]
@@ -628,15 +905,46 @@ class StyleEstimator:
         return ok
 
     def _solve(self, s: IntArray) -> None:
-        """Re-solve ``R theta = r`` for the given pairs and update convergence and conditioning."""
+        """Re-solve ``R theta = r`` for the given pairs; update their uncertainty and convergence.
+
+        An update leaves an estimate *unchanged* when ``theta`` moved by at most ``converge_tol``
+        (relative), or -- noisy data, where ``theta`` never stops moving -- when ``kappa(h_ref)``
+        moved by less than its own standard error and that error is at most ``converge_rel_se``.
+        """
         cfg = self.config
         R = self._R[s]
         theta = _solve_upper(R, self._r[s])
+        noisy = self._noisy[s]
+        if noisy.any():
+            theta[noisy] = _nonneg_solve(R[noisy], self._r[s][noisy])
         old = self._theta[s]
         change = np.linalg.norm(theta - old, axis=1) / np.maximum(np.linalg.norm(theta, axis=1), 1e-300)
-        stable = np.where(change <= cfg.converge_tol, self._stable[s] + 1, 0)
-        self._stable[s] = stable
+        z_ref = self._reference_features(s)
+        strength = np.einsum("sq,sq->s", z_ref, theta)  # kappa(reference) / h_ref
+        rel_se = self._kappa_se(R, z_ref) / np.maximum(np.abs(strength), 1e-300)
+        moved = np.abs(strength - np.einsum("sq,sq->s", z_ref, old)) / np.maximum(np.abs(strength), 1e-300)
+        unchanged = (change <= cfg.converge_tol) | ((moved <= rel_se) & (rel_se <= cfg.converge_rel_se))
+        self._stable[s] = np.where(unchanged, self._stable[s] + 1, 0)
         self._theta[s] = theta
+        self._rel_se[s] = rel_se
+
+    def _reference_features(self, s: IntArray) -> FloatArray:
+        """Features ``z`` at ``reference_h`` in each pair's units (ones: the pair's own ``h_ref``)."""
+        if self.config.reference_h is None:
+            return np.ones((s.size, self.config.q))
+        return _powers(self.config.reference_h / self._h_ref[s], self.config.q)
+
+    def _kappa_se(self, R: FloatArray, z_ref: FloatArray) -> FloatArray:
+        """Standard error of ``kappa(reference) / h_ref = z_ref . theta`` for square-root
+        informations ``R``.
+
+        Every row of the fit is weighted so that its noise is at most ``envelope_tol /
+        noise_sigmas`` (exact samples: rounding, below ``envelope_tol``), hence ``Cov(theta) <=
+        (envelope_tol / noise_sigmas)^2 (R^T R)^-1`` and ``se = envelope_tol / noise_sigmas *
+        ||R^-T z_ref||``.
+        """
+        u = _solve_lower_transposed(R, z_ref)
+        return self.config.envelope_tol / self.config.noise_sigmas * np.sqrt(np.einsum("sq,sq->s", u, u))
 
     # -- read-out ----------------------------------------------------------------------------
     def alpha(self, slots: ArrayLike) -> FloatArray:
@@ -656,6 +964,21 @@ class StyleEstimator:
     def h_ref(self, slots: ArrayLike) -> FloatArray:
         """Each pair's reference barrier value [m^2]."""
         return self._h_ref[np.asarray(slots, dtype=np.intp)].copy()
+
+    def kappa_rel_se(self, slots: ArrayLike) -> FloatArray:
+        """Relative standard error of each pair's estimated ``kappa`` at ``reference_h`` (its own
+        ``h_ref`` if unset; NaN where not established), as of its last update."""
+        s = np.asarray(slots, dtype=np.intp)
+        return np.where(self._established[s], self._rel_se[s], np.nan)
+
+    def covariance(self, slots: ArrayLike) -> FloatArray:
+        """Bound on the covariance of each pair's ``theta`` (normalised units, ``(s, q, q)``):
+        ``(envelope_tol / noise_sigmas)^2 (R^T R)^-1`` (see :meth:`_kappa_se`)."""
+        s = np.asarray(slots, dtype=np.intp).reshape(-1)
+        R_inv = np.linalg.inv(self._R[s])
+        c = (self.config.envelope_tol / self.config.noise_sigmas) ** 2
+        cov = c * np.einsum("sij,skj->sik", R_inv, R_inv)
+        return np.where(self._established[s][:, None, None], cov, np.nan)
 
     def samples_used(self, slots: ArrayLike) -> NDArray[np.int64]:
         """Number of samples in each pair's current fit."""

@@ -92,6 +92,7 @@ SUMMARY_NUMBERS = (
     "estimator_samples",
     "estimator_accepted",
     "estimates_converged",
+    "pairwise_row_steps",
     "trips_after_warmup",
 )
 """Numeric figures of ``summary.json`` (what ``--require`` may name)."""
@@ -387,6 +388,7 @@ def run(
     on_step: Callable[[StepRecord], None] | None = None,
     on_sim_step: Callable[[Any, int], None] | None = None,
     handle_signals: bool = False,
+    stop_when: Callable[[StepRecord], bool] | None = None,
 ) -> RunResult:
     """Run a scenario and return its summary and tables (see the module docstring).
 
@@ -397,9 +399,11 @@ def run(
 
     ``on_step`` receives every :class:`~sumo_pcbf.cosim.StepRecord`; ``on_sim_step(sim, k)`` is called
     with the SUMO API module after the controller wrote step ``k`` and before SUMO advances (tests use
-    it to remove or teleport vehicles mid-run). Raises :class:`~sumo_pcbf.errors.ScenarioError` for a
-    bad scenario and :class:`~sumo_pcbf.errors.SimulationError` when SUMO fails (outputs written so
-    far are kept).
+    it to remove or teleport vehicles mid-run). ``stop_when(record)`` ends the run after a step for
+    which it returns true (the summary's ``duration_s`` and rates then cover the steps run, and
+    ``status`` is ``"ok"``; experiments use it to stop once what they measure is over). Raises
+    :class:`~sumo_pcbf.errors.ScenarioError` for a bad scenario and
+    :class:`~sumo_pcbf.errors.SimulationError` when SUMO fails (outputs written so far are kept).
     """
     from .sumo.geometry import LaneGeometry
     from .sumo.lanegraph import build_lane_table
@@ -469,6 +473,7 @@ def run(
     write_error: OSError | None = None  # the first write that failed (a full disk), and where
     write_where: Path = base
     restore = _catch_stop_signals(stop) if handle_signals else {}
+    steps_run = 0
     try:
         sim = session.start()
         from tqdm import tqdm
@@ -506,6 +511,9 @@ def run(
                         collisions.add(key)
                         junction_collisions += int(str(c.lane).startswith(":"))
             bar.update(1)
+            steps_run = k + 1
+            if stop_when is not None and stop_when(rec):
+                break
         bar.close()
     except SimulationError as exc:
         status, error = "failed", str(exc)
@@ -532,7 +540,8 @@ def run(
         c = controller.counters
         audit = controller.audit.finish(sim_cfg.begin_s + controller.step_index * sim_cfg.step_length_s)
         count_from = sim_cfg.begin_s + sim_cfg.warmup_s
-        count_to = sim_cfg.begin_s + sim_cfg.duration_s
+        ran_s = sim_cfg.duration_s if steps_run == n_steps else steps_run * sim_cfg.step_length_s
+        count_to = sim_cfg.begin_s + ran_s
         travel, loss, trips, arrivals = _trip_means(inputs.outputs["tripinfo"], count_from)
         summary: dict[str, Any] = {
             "status": status,
@@ -540,7 +549,7 @@ def run(
             "controller": scenario.control.controller,
             "seed": seed,
             "step_length_s": sim_cfg.step_length_s,
-            "duration_s": sim_cfg.duration_s,
+            "duration_s": ran_s,
             "warmup_s": sim_cfg.warmup_s,
             "penetration": scenario.control.penetration,
             "sumo_version": SUMO_VERSION,
@@ -574,6 +583,7 @@ def run(
             "estimator_samples": c["estimator_samples"],
             "estimator_accepted": c["estimator_accepted"],
             "estimates_converged": converged,
+            "pairwise_row_steps": c["pairwise_row_steps"],
             "estimator_pairs_released": c["estimator_pairs_released"],
             "throughput_veh_per_h": _json_number(
                 _throughput(inputs.detector_output, count_from, count_to)

@@ -19,7 +19,10 @@ defaults, units and meaning)::
     [[control.styles]] name, alpha, probability (all required)
     [nominal]          desired_speed, gain_per_s, accel_mps2, decel_mps2, time_gap_s,
                        standstill_gap_m, gap_gain_per_s2, speed_gain_per_s
-    [estimator]        enabled, q, ridge, envelope_tol, window, converge_tol, converge_updates
+    [estimator]        enabled, q, ridge, envelope_tol, window, converge_tol, converge_updates,
+                       targets, noise_sigmas, converge_rel_se
+    [observation]      position_noise_m, speed_noise_mps, latency_s, dropout, margin_sigmas,
+                       smoothing_s (what controlled vehicles perceive of others; default exact)
     [adaptive]         reference_gap_m, default, response, pairwise_row
     [output]           trajectories, trajectory_every, sumo_outputs
 
@@ -60,6 +63,7 @@ from typing import Any
 
 from ._data import working_default_scenario
 from .errors import ScenarioError
+from .observation import ObservationModel
 from .pcbf import validate_alpha
 from .sumo.sumocfg import OPTION_SYNONYMS, SumoConfig, read_sumocfg
 
@@ -344,6 +348,10 @@ class EstimatorSettings:
         targets: Whose style each controlled vehicle estimates: ``"partners"`` (the vehicles it
             negotiates a merge or lane change with, the paper's prediction objects) or ``"all"``
             (also its leader).
+        noise_sigmas: With noisy observations, the residual (in its noise-propagated standard
+            deviations) up to which a sample counts as binding.
+        converge_rel_se: With noisy observations, the relative standard error of the estimated
+            ``kappa`` at which an estimate may count as converged.
     """
 
     enabled: bool
@@ -354,6 +362,8 @@ class EstimatorSettings:
     converge_tol: float
     converge_updates: int
     targets: str = "partners"
+    noise_sigmas: float = 3.0
+    converge_rel_se: float = 0.02
 
 
 @dataclass(frozen=True)
@@ -409,6 +419,7 @@ class Scenario:
     estimator: EstimatorSettings
     adaptive: AdaptiveConfig
     output: OutputConfig
+    observation: ObservationModel = field(default_factory=ObservationModel)
 
 
 # --- Schema -------------------------------------------------------------------------------------
@@ -871,6 +882,18 @@ _SCHEMA = _Table(
                 "converge_tol": _positive(1e-6),
                 "converge_updates": _Key(_integer(ge=1), 3),
                 "targets": _Key(_string(choices=("partners", "all")), "partners"),
+                "noise_sigmas": _positive(3.0),
+                "converge_rel_se": _Key(_number(gt=0.0, lt=1.0), 0.02),
+            }
+        ),
+        "observation": _Table(
+            {
+                "position_noise_m": _Key(_number(ge=0.0), 0.0),
+                "speed_noise_mps": _Key(_number(ge=0.0), 0.0),
+                "latency_s": _Key(_number(ge=0.0, le=10.0), 0.0),  # a multiple of the step, checked below
+                "dropout": _Key(_number(ge=0.0, lt=1.0), 0.0),
+                "margin_sigmas": _positive(3.0),
+                "smoothing_s": _positive(0.3),
             }
         ),
         "adaptive": _Table(
@@ -1409,6 +1432,15 @@ def _build(raw: Mapping[str, Any], ctx: _Context) -> Scenario:
 
     output = OutputConfig(**v["output"])
 
+    observation = ObservationModel(**v["observation"])
+    steps = observation.latency_s / simulation.step_length_s
+    if abs(steps - round(steps)) > 1e-6:
+        raise fail(
+            "observation.latency_s",
+            f"must be a whole number of steps of simulation.step_length_s = "
+            f"{_fmt(simulation.step_length_s)}, got {_show(observation.latency_s)}",
+        )
+
     if v["name"] is not None:
         scenario_name = v["name"]
     else:
@@ -1425,6 +1457,7 @@ def _build(raw: Mapping[str, Any], ctx: _Context) -> Scenario:
         estimator=estimator,
         adaptive=adaptive,
         output=output,
+        observation=observation,
     )
 
 

@@ -182,3 +182,63 @@ def following_scenario(
         desired_speed=[33.0, 15.0],
         scripted=leader,
     )
+
+
+def observed_samples(
+    trace: Trace,
+    target: int,
+    partner: int,
+    r_safe: float,
+    a_limits: tuple[float, float],
+    position_noise_m: float = 0.0,
+    speed_noise_mps: float = 0.0,
+    dropout: float = 0.0,
+    smoothing_steps: int = 0,
+    seed: int = 0,
+    noise_sigmas: float = 3.0,
+    saturation_tol: float = 1e-3,
+):
+    """Yield ``(step, StyleSamples, unusable)`` for an observer watching ``target`` against ``partner``.
+
+    The observer sees the target through noisy messages (as :mod:`sumo_pcbf.observation`: position
+    errors per axis, speed errors, lost messages) and the partner as the target saw it (exactly,
+    in this world), and gates samples as the co-simulation does
+    (:func:`~sumo_pcbf.estimator.unusable_samples`; with speed noise the gate's acceleration is the
+    slope of its message speeds around the step, :func:`~sumo_pcbf.observation.gate_offsets`).
+    """
+    from .estimator import style_samples, unusable_samples
+    from .observation import gate_offsets, gate_slope_se, gate_slopes
+
+    rng = np.random.default_rng(seed)
+    steps = trace.accel.shape[0]
+    x = trace.x[:, target] + rng.normal(0.0, 1.0, (steps + 1, 2)) * position_noise_m
+    v = trace.speed[:, target] + rng.normal(0.0, 1.0, steps + 1) * speed_noise_mps
+    lost = rng.random(steps + 1) < dropout
+    v = np.where(lost, np.nan, v)
+    e = trace.heading[[target]]
+    vel = trace.velocity()
+    d = smoothing_steps if speed_noise_mps > 0 else 0
+    offsets = gate_offsets(d)
+    se = gate_slope_se(speed_noise_mps, offsets, trace.dt)
+    lo, hi = a_limits
+    for t in range(d, steps - d - 1):
+        a_step = np.array([(v[t + 1] - v[t]) / trace.dt])
+        if not np.isfinite(a_step[0]) or lost[t]:
+            continue
+        s = style_samples(
+            x[[t]],
+            v[[t], None] * e,
+            e,
+            a_step,
+            trace.x[t, [partner]],
+            vel[t, [partner]],
+            r_safe,
+            trace.dt,
+            position_noise_m,
+            speed_noise_mps,
+        )
+        a_smooth = gate_slopes(v[t + offsets], offsets, trace.dt)[None] if d else None
+        unusable = unusable_samples(
+            a_step, v[[t + 1]], s.h, 0.0, lo, hi, saturation_tol, noise_sigmas, a_smooth, se, speed_noise_mps
+        )
+        yield t, s, unusable | ~np.isfinite(s.y)

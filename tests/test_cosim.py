@@ -193,3 +193,35 @@ def test_step_listener_on_a_users_sumocfg_follows_its_ballistic_update():
     inv = checks.loop
     assert listener.records >= 140 and inv.cav_steps > 100 and inv.checked_accel > 100
     assert collisions == 0 and checks.sumo.violations == 0
+
+
+NOISY = ["observation.position_noise_m=0.05", "observation.speed_noise_mps=0.05"]
+
+
+@pytest.mark.parametrize(
+    "observation",
+    [NOISY, [*NOISY, "observation.latency_s=0.1", "observation.dropout=0.1"]],
+    ids=["noise", "noise-latency-dropout"],
+)
+def test_noisy_late_and_lost_messages_keep_the_true_state_safe(observation):
+    """With the default scenario's traffic perceived through noisy, late and lost messages, the
+    rows' margin keeps the *true* state safe: the audit (from SUMO's positions) and a brute-force
+    all-pairs check find no collision and no forward-invariance failure; with noise alone some
+    estimates converge within the 90 s."""
+    checks = Checks()
+    result = run(None, overrides=[*SHORT, 'estimator.targets="all"', *observation], **checks.kwargs())
+    s = result.summary
+    assert s["collisions"] == 0 and s["safe_set_violations"] == 0
+    assert checks.sumo.pair_checks > 1000 and checks.sumo.violations == 0
+    assert checks.audit_unsafe == checks.sumo.unsafe_steps
+    if "observation.dropout=0.1" not in observation:  # lost messages thin the samples out
+        assert result.estimates.converged.any()
+
+
+def test_noisy_runs_are_reproducible():
+    kw = dict(
+        overrides=["simulation.duration_s=30", "simulation.warmup_s=5", *NOISY, "observation.dropout=0.1"]
+    )
+    a = run(None, seed=7, **kw).summary["trajectory_sha256"]
+    b = run(None, seed=7, **kw).summary["trajectory_sha256"]
+    assert a == b

@@ -193,6 +193,75 @@ def test_figures_are_written(quick, tmp_path):
         "classic_distance.png",
         "weighting_distance.png",
         "loop_timeline.png",
+        "noise.png",
     ]
     for name in names:
         assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_reduction_verdicts_have_a_stated_band():
+    assert P.reduction_verdict(37.1, 39.6) == (True, "matches")
+    assert P.reduction_verdict(30.3, 10.1) == (False, "same sign, different size")
+    assert P.reduction_verdict(-3.0, 10.1) == (False, "differs")
+    assert P.reduction_verdict(None, 10.1) == (None, "n/a")
+    assert P.reduction_verdict(10.1 + P.BAND_PP, 10.1)[1] == "matches"
+
+
+def test_loop_starts_are_seeded_and_in_their_stated_ranges():
+    starts = P.loop_starts()
+    assert starts == P.loop_starts() and len(starts) == P.LOOP_RANDOM_STARTS
+    for st in starts:
+        assert P.LOOP_EGO_POS_M[0] <= st["ego_pos_m"] <= P.LOOP_EGO_POS_M[1]
+        for key in ("ego_speed_mps", "merger_speed_mps"):
+            assert P.LOOP_SPEED_MPS[0] <= st[key] <= P.LOOP_SPEED_MPS[1]
+
+
+@pytest.mark.sumo
+def test_noise_experiment_reports_every_level_on_true_states(quick):
+    from sumo_pcbf.experiments.paper_noise import HEADLINE_LEVEL
+
+    nz = quick[1]["noise"]
+    keys = {"position_noise_m", "speed_noise_mps", "latency_s", "rmse_mean", "rmse_max",
+            "converged_fraction", "median_convergence_steps", "classification_accuracy"}  # fmt: skip
+    assert [(e["position_noise_m"], e["latency_s"]) for e in nz["levels"]] == [(0.0, 0.0), HEADLINE_LEVEL]
+    for e in nz["levels"]:
+        assert keys <= set(e)
+        assert e["safety"]["collisions"] == 0 and e["safety"]["violating_steps"] == 0
+        assert e["safety"]["min_h_controlled_m2"] >= 0
+    exact, noisy = nz["levels"]
+    assert exact["converged_fraction"] == 1.0 and exact["classification_accuracy"] == 1.0
+    assert exact["rmse_mean"] <= P.PAPER["rmse_mean"]
+    # Noise costs accuracy but the adaptive rule still answers right.
+    assert noisy["rmse_mean"] > exact["rmse_mean"] and noisy["classification_accuracy"] >= 2 / 3
+
+
+@pytest.mark.sumo
+def test_the_pairwise_row_keeps_both_vehicles_safe_while_they_adapt(quick):
+    """The paper's theorem: with the pairwise condition as a row, the two adapting cars stay in the
+    safe set on true states, and the row is really applied."""
+    pw = quick[1]["loop"]["pairwise"]
+    assert pw["runs"] and pw["row_steps"] > 0
+    assert pw["collisions"] == 0 and pw["violating_steps"] == 0 and pw["min_h_controlled_m2"] >= 0
+    claim = next(c for c in quick[1]["claims"] if c["claim"].startswith("Pairwise condition"))
+    assert claim["holds"]
+
+
+@pytest.mark.sumo
+def test_report_sentences_follow_the_data(quick, tmp_path):
+    """Altered figures give altered sentences: the loop distribution, the noise table, the safety line."""
+    import copy
+
+    from sumo_pcbf.experiments.paper_report import write_report
+
+    doc = quick[1]
+    (tmp_path / "a").mkdir()
+    base = write_report(doc, tmp_path / "a").read_text()
+    altered = copy.deepcopy(doc)
+    altered["loop"]["distribution"]["slower_share"] = 0.777
+    altered["noise"]["levels"][1]["classification_accuracy"] = 0.123
+    altered["prediction"]["safety"]["violating_steps"] = 7
+    (tmp_path / "b").mkdir()
+    report = write_report(altered, tmp_path / "b").read_text()
+    assert "slower in 78 %" in report and "slower in 78 %" not in base
+    assert "| 12 % |" in report and "| 12 % |" not in base
+    assert "7 steps had `h < 0`" in report and "stayed non-negative" in base

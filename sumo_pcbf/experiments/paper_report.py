@@ -59,6 +59,12 @@ def _holds(h: bool | None) -> str:
     return {True: "holds", False: "**differs**", None: "–"}[h]
 
 
+def _verdict(c: dict[str, Any]) -> str:
+    """The claim's verdict (``matches``, ``same sign, different size``, ...), bold unless it holds."""
+    v = c.get("verdict") or _holds(c["holds"])
+    return v if c["holds"] else f"**{v.strip('*')}**" if c["holds"] is False else v
+
+
 def _safety_rows(doc: dict[str, Any]) -> list[list[str]]:
     names = {
         "prediction": "1 prediction",
@@ -93,6 +99,25 @@ def _safety_rows(doc: dict[str, Any]) -> list[list[str]]:
 # ---------------------------------------------------------------------------------------------
 def write_report(doc: dict[str, Any], out: Path) -> Path:
     """Write ``out/report.md`` from the suite's results (``paper.json``'s content)."""
+    lines = _header_section(doc) + _claims_section(doc) + _setup_section(doc)
+    sections = (
+        ("prediction", _prediction_section),
+        ("classic", _classic_section),
+        ("weighting", _weighting_section),
+        ("loop", _loop_section),
+        ("noise", _noise_part),
+    )
+    for key, section in sections:
+        if doc.get(key):
+            lines += section(doc, doc[key])
+    lines += _safety_section(doc)
+    path = out / "report.md"
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def _header_section(doc: dict[str, Any]) -> list[str]:
+    """Title, what the report is and how to regenerate it."""
     lines: list[str] = []
     add = lines.append
     add("# The paper's experiments in SUMO")
@@ -105,7 +130,7 @@ def write_report(doc: dict[str, Any], out: Path) -> Path:
         "merge `networks/merge_1lane.net.xml`, 0.01 s steps). Regenerate with"
     )
     add("")
-    only = "" if len(doc["experiments"]) == 4 else f" --only {doc['experiments'][0]}"
+    only = "" if len(doc["experiments"]) > 1 else f" --only {doc['experiments'][0]}"
     add(f"    sumo-pcbf paper --out DIR{only}")
     add("")
     add(
@@ -114,11 +139,25 @@ def write_report(doc: dict[str, Any], out: Path) -> Path:
         + "). `paper.json` holds every figure of this report; the PNGs are next to it."
     )
     add("")
+    return lines
+
+
+def _claims_section(doc: dict[str, Any]) -> list[str]:
+    """The paper's claims against ours."""
+    lines: list[str] = []
+    add = lines.append
     add("## The paper's claims against ours")
     add("")
-    rows = [[c["claim"], c["paper"], c["ours"], _holds(c["holds"]), c["note"]] for c in doc["claims"]]
+    rows = [[c["claim"], c["paper"], c["ours"], _verdict(c), c["note"]] for c in doc["claims"]]
     lines += _table(["claim", "paper", "ours", "", "why / note"], rows)
     add("")
+    return lines
+
+
+def _setup_section(doc: dict[str, Any]) -> list[str]:
+    """The setup the paper leaves open."""
+    lines: list[str] = []
+    add = lines.append
     add("## Setup (the paper gives none of these numbers; chosen and documented here)")
     add("")
     add(
@@ -135,262 +174,306 @@ def write_report(doc: dict[str, Any], out: Path) -> Path:
         "`kappa(h_ref)`. In SI units `h^3` is `h²` = 6.4e5 times `h` at 30 m, and weights summing to "
         "1 put every `w > 1e-6` on the cubic term; the SI reading is run as well and shown."
     )
+    est = (doc.get("prediction") or {}).get("estimator") or {}
     add(
-        "- **Estimator** (`prediction.toml`, `in_the_loop.toml`): `q = 3`, `envelope_tol = 1e-11`, "
-        "`converge_updates = 4` instead of the package defaults 1e-9 and 3. At 0.01 s steps four "
-        "consecutive samples of a car that is *not* bound by its row lie on a smooth curve that three "
-        "weights fit to 1e-9, so the defaults establish (and converge) estimates of free-driving cars, "
-        "and of a car whose *partner* is the one yielding (a *mirrored* estimate, ≈ the partner's own "
-        "style). Experiment 4's ablation rows show both failures; the values used keep exact binding "
-        "samples (residuals ~1e-13) and reject those."
+        f"- **Estimator** (`prediction.toml`, `in_the_loop.toml`): `q = {est.get('q', 3)}`, "
+        f"`envelope_tol = {est.get('envelope_tol', 1e-11):g}`, `converge_updates = "
+        f"{est.get('converge_updates', 4)}` instead of the package defaults 1e-9 and 3: at 0.01 s steps "
+        "a few consecutive samples of a car that is *not* bound by its row lie on a smooth curve, and "
+        "the tighter settings ask more of a fit before it counts. Experiment 4's ablation rows run the "
+        "package defaults and state what they do there."
     )
     add("")
 
-    p = doc.get("prediction")
-    if p:
-        add("## 1. Style prediction (`prediction.toml`)")
-        add("")
-        add(
-            "The target (main road) yields to two ramp cars whose style `kappa = 1e-3 h^3` lets them "
-            "keep their speed; an observer 50 m behind it estimates the target's `alpha` from what it "
-            "sees (positions, speeds). 30 trials with random styles, `gamma0 ~ U(0.15, 0.3)` 1/s on "
-            "the normalised basis: 5 × `gamma h` alone, 5 × `h^3` alone, 10 random two-term, 10 random "
-            "three-term (seeded). *RMSE*: of the final estimate against the truth, over `alpha_1..3` in "
-            "the paper's units. *Binding steps*: steps at which the target's row binds with its "
-            "acceleration inside its bounds (the samples the regression can use), from the first one to "
-            "the one that made the estimate converge. *Control steps*: every step in that span, "
-            "including steps at which the target brakes at `a_min` (its row cannot bind; no information)."
-        )
-        add("")
-        rm, bs, cs = p["rmse"], p["binding_steps"], p["control_steps"]
-        add(
-            f"**{p['n_converged']}/{p['n_trials']} converged** (all still converged at the end of the "
-            f"run: {p['n_final_converged']}/{p['n_trials']}). RMSE mean {_f(rm['mean'], '.2e')}, median "
-            f"{_f(rm['median'], '.2e')}, worst {_f(rm['max'], '.2e')} (trial {rm['max_trial']}); the "
-            f"paper: mean 6.32e-6. Largest relative error of the normalised weights "
-            f"{_f(p['relative_error']['max'], '.1e')}. Binding steps to convergence: mean "
-            f"{_f(bs['mean'], '.1f')}, median {_f(bs['median'], '.0f')}, worst {_f(bs['max'], '.0f')} "
-            f"(trial {bs['max_trial']}); control steps: median {_f(cs['median'], '.0f')}, worst "
-            f"{_f(cs['max'], '.0f')} (trial {cs['max_trial']}); the paper: 10 steps."
-        )
-        add("")
-        header = [
-            "trial",
-            "kind",
-            "gamma0",
-            "true alpha",
-            "final estimate",
-            "RMSE",
-            "rel. error",
-            "binding steps",
-            "control steps",
-            "a_min steps",
+    return lines
+
+
+def _prediction_section(doc: dict[str, Any], p: dict[str, Any]) -> list[str]:
+    """Experiment 1."""
+    lines: list[str] = []
+    add = lines.append
+    add("## 1. Style prediction (`prediction.toml`)")
+    add("")
+    add(
+        "The target (main road) yields to two ramp cars whose style `kappa = 1e-3 h^3` lets them "
+        "keep their speed; an observer 50 m behind it estimates the target's `alpha` from what it "
+        "sees (positions, speeds). 30 trials with random styles, `gamma0 ~ U(0.15, 0.3)` 1/s on "
+        "the normalised basis: 5 × `gamma h` alone, 5 × `h^3` alone, 10 random two-term, 10 random "
+        "three-term (seeded). *RMSE*: of the final estimate against the truth, over `alpha_1..3` in "
+        "the paper's units. *Binding steps*: steps at which the target's row binds with its "
+        "acceleration inside its bounds (the samples the regression can use), from the first one to "
+        "the one that made the estimate converge. *Control steps*: every step in that span, "
+        "including steps at which the target brakes at `a_min` (its row cannot bind; no information)."
+    )
+    add("")
+    rm, bs, cs = p["rmse"], p["binding_steps"], p["control_steps"]
+    es = p.get("elapsed_steps") or cs
+    add(
+        f"**{p['n_converged']}/{p['n_trials']} converged** (converged at the end of the "
+        f"run: {p['n_final_converged']}/{p['n_trials']}). RMSE mean {_f(rm['mean'], '.2e')}, median "
+        f"{_f(rm['median'], '.2e')}, worst {_f(rm['max'], '.2e')} (trial {rm['max_trial']}); the "
+        f"paper: mean {doc['paper']['rmse_mean']:.2e}. Largest relative error of the normalised weights "
+        f"{_f(p['relative_error']['max'], '.1e')}. Binding steps to convergence: mean "
+        f"{_f(bs['mean'], '.1f')}, median {_f(bs['median'], '.0f')}, worst {_f(bs['max'], '.0f')} "
+        f"(trial {bs['max_trial']}); elapsed steps from the target's first binding step to the "
+        f"first converged estimate the observer holds, the paper's count: median "
+        f"{_f(es['median'], '.0f')}, worst {_f(es['max'], '.0f')} (trial {es['max_trial']}); the "
+        f"paper: {doc['paper']['converge_steps']} steps."
+    )
+    add("")
+    header = [
+        "trial",
+        "kind",
+        "gamma0",
+        "true alpha",
+        "final estimate",
+        "RMSE",
+        "rel. error",
+        "binding steps",
+        "elapsed steps",
+        "a_min steps",
+    ]
+    rows = [
+        [
+            str(t["trial"]),
+            t["kind"],
+            _f(t["gamma0"], ".3f"),
+            _alpha(t["true_alpha"]),
+            _alpha(t["final_alpha"]),
+            _f(t["rmse"], ".1e"),
+            _f(t["relative_error"], ".1e"),
+            _f(t["binding_steps_to_convergence"], "d"),
+            _f(t.get("elapsed_steps_to_convergence", t["steps_to_convergence"]), "d"),
+            str(t["target_fallback_steps"]),
         ]
-        rows = [
-            [
-                str(t["trial"]),
-                t["kind"],
-                _f(t["gamma0"], ".3f"),
-                _alpha(t["true_alpha"]),
-                _alpha(t["final_alpha"]),
-                _f(t["rmse"], ".1e"),
-                _f(t["relative_error"], ".1e"),
-                _f(t["binding_steps_to_convergence"], "d"),
-                _f(t["steps_to_convergence"], "d"),
-                str(t["target_fallback_steps"]),
-            ]
-            for t in p["trials"]
-        ]
-        lines += _table(header, rows, "rlrllrrrrr")
-        add("")
+        for t in p["trials"]
+    ]
+    lines += _table(header, rows, "rlrllrrrrr")
+    add("")
+    sat = [t for t in p["trials"] if (t["target_fallback_steps"] or 0) > 0]
+    if sat:
+        kinds = sorted({t["kind"] for t in sat})
         add(
-            "The `h^3`-heavy styles brake at `a_min` for up to a second as their row first binds "
-            "(their `kappa` falls steeply as `h` shrinks, faster than bounded braking can follow): "
-            "those steps carry no information, which is why their control steps exceed their binding "
-            "steps. The target stays safe (see Safety)."
+            f"{len(sat)} of {p['n_trials']} targets ({', '.join(kinds)}) brake at `a_min` for up to "
+            f"{max(t['target_fallback_steps'] for t in sat)} steps as their row first binds (their "
+            "`kappa` falls steeply as `h` shrinks, faster than bounded braking can follow): those "
+            "steps carry no information about the style, which is why their elapsed steps exceed "
+            "their binding steps."
         )
+    add("")
+    add("![learned alpha](prediction_alpha.png)")
+    add("")
+
+    return lines
+
+
+def _classic_section(doc: dict[str, Any], c: dict[str, Any]) -> list[str]:
+    """Experiment 2."""
+    lines: list[str] = []
+    add = lines.append
+    add("## 2. Classic CBF sweep (`two_car.toml`)")
+    add("")
+    add(
+        "Ego on the main road, merger on the ramp with `kappa = 0.2 h`; both start 291.7 m from the "
+        "merge point at 15 m/s. The ego's style is varied: `gamma h` over `gamma`, `gamma h^3` on "
+        "the normalised basis (same `kappa` at the 30 m reference gap as `gamma h`) and literally "
+        "in SI units. *front*: the ego passes the merge point first; *deadlock*: neither passes "
+        "within the 25 s run."
+    )
+    add("")
+    lines += _sweep_table(c["linear"] + c["cubic_normalised"] + c["cubic_si"], "gamma")
+    add("")
+    flips = ", ".join(
+        f"between {f['from']:g} and {f['to']:g} ({f['orders'][0]} → {f['orders'][1]})"
+        for f in c["flips_gamma_h"]
+    )
+    fronts = [r for r in c["linear"] if r["order"] == "front"]
+    same = fronts and len({r["ego_pass_s"] for r in fronts}) == 1
+    deadlocks = [f"{r['gamma']:g}" for r in c["linear"] if r["order"] == "deadlock"]
+    add(
+        f"With `gamma h` the merge order flips {flips or 'nowhere'}: the larger `gamma`, the more "
+        "aggressive (the ego keeps its speed and the merger yields)."
+        + (
+            f" At `gamma` = {', '.join(deadlocks)} neither passes within the run: a deadlock, what the "
+            "paper's adaptive rule is meant to avoid."
+            if deadlocks
+            else ""
+        )
+        + (
+            f" Every `gamma` at which the ego merges in front gives the same pass time "
+            f"({_f(fronts[0]['ego_pass_s'])} s): once the ego is the more aggressive one its row "
+            "never binds."
+            if same
+            else ""
+        )
+    )
+    add("")
+    changed = [e for e in c["order_effect"] if not e["same_order"]]
+    gaps = [
+        abs(e["ego_pass_h_s"] - e["ego_pass_h3_s"])
+        for e in c["order_effect"]
+        if e["same_order"] and e["ego_pass_h_s"] is not None and e["ego_pass_h3_s"] is not None
+    ]
+    same_gap = max(gaps) if gaps else None
+    add(
+        "The order alone (`h` vs `h^3` at the same `gamma`) changes the merge order at "
+        + (", ".join(f"`gamma` = {e['gamma']:g}" for e in changed) or "no `gamma`")
+        + ": `h^3` is stronger than `h` beyond the reference gap, where the negotiation starts, "
+        "and weaker inside it. Where `gamma h` already merges in front the two orders change the "
+        f"ego's pass time by at most {_f(same_gap)} s (the paper's 'too minor to tell'). In SI "
+        "units `gamma h^3` with any of these `gamma` never yields."
+    )
+    add("")
+    add("![classic CBF: distance over time](classic_distance.png)")
+    add("")
+
+    return lines
+
+
+def _weighting_section(doc: dict[str, Any], w: dict[str, Any]) -> list[str]:
+    """Experiment 3."""
+    lines: list[str] = []
+    add = lines.append
+    add("## 3. P-CBF weighting (`two_car.toml`)")
+    add("")
+    add(
+        f"`H = [h, h^3]`, weights `(1 - w, w)` summing to 1 on the normalised basis with "
+        f"`gamma0 = {w['gamma0']:g}` 1/s (`alpha = [gamma0 (1 - w), gamma0 w / h_ref²]`), from all "
+        "on `h` to all on `h^3`; the same merger and start as experiment 2."
+    )
+    add("")
+    lines += _sweep_table(w["normalised"], "w")
+    add("")
+    flips = ", ".join(f"between w = {f['from']:g} and {f['to']:g}" for f in w["flips"]) or "nowhere"
+    sw, so = w["spread_weighting"], w["spread_order_alone"]
+    first, last = w["normalised"][0], w["normalised"][-1]
+    add(
+        f"The merge order flips {flips}: with all weight on `h` the ego merges {first['order']}, with "
+        f"all on `h^3` {last['order']} (the paper: behind, then in front). Spread of behaviour: "
+        "over the weightings the ego's "
+        f"pass time takes {sw['distinct_ego_pass_times']} distinct values over "
+        f"{_f(sw['ego_pass_spread_s'])} s and its minimum distance spans "
+        f"{_f(sw['min_distance_spread_m'])} m; the order alone (w = 0 against w = 1) gives "
+        f"{so['distinct_ego_pass_times']} values over {_f(so['ego_pass_spread_s'])} s and "
+        f"{_f(so['min_distance_spread_m'])} m."
+        + (
+            " Intermediate weights produce behaviour neither pure form has (at some the ego passes "
+            "later than with either)."
+            if max(r["ego_pass_s"] or 0 for r in w["normalised"])
+            > max(first["ego_pass_s"] or 0, last["ego_pass_s"] or 0)
+            else ""
+        )
+    )
+    add("")
+    add("Literal SI weights (`alpha = [1 - w, w]`):")
+    add("")
+    lines += _sweep_table(w["si"], "w")
+    add("")
+    add(
+        "With weights summing to 1 in SI units even `w = 0` is `gamma = 1` (five times the "
+        "merger's), so the ego never yields and every weighting behaves the same: the spread the "
+        "paper shows needs the terms on comparable scales."
+    )
+    add("")
+    add("![weighting: distance over time](weighting_distance.png)")
+    add("")
+
+    return lines
+
+
+def _loop_section(doc: dict[str, Any], lp: dict[str, Any]) -> list[str]:
+    """Experiment 4."""
+    lines: list[str] = []
+    add = lines.append
+    add("## 4. Prediction in the loop (`in_the_loop.toml`)")
+    add("")
+    st = lp["styles"]
+    add(
+        "The merger (ramp, P-CBF, conservative `kappa = "
+        f"{_alpha(st.get('conservative'))} . H`) catches up with a slow SUMO-driven car (3 m/s, "
+        "accelerating at 1 m/s² up the ramp) in the first seconds, and the ego (main road, "
+        f"{lp['ego_start_m']:g} m into its lane, 2 m behind the merger in distance to the merge "
+        "point) watches. *With prediction* (`pcbf-adaptive`): the ego estimates the merger's style, "
+        "classifies it as conservative and answers with the aggressive style "
+        f"{_alpha(st.get('aggressive'))} (the mirror rule); before that it uses the conservative "
+        "default. *Without prediction* (`--set estimator.enabled=false`): both keep the "
+        "conservative style. Times are from t = 0 (all depart at 0) to the front bumper passing "
+        "x = 300 m; the task ends when the last of the two has passed."
+    )
+    add("")
+    r, wo, wi = lp["result"], lp["without"], lp["with"]
+    rows = [
+        [
+            "ego passes the merge point",
+            _f(r["ego_pass_without_s"], ".2f", " s"),
+            _f(r["ego_pass_with_s"], ".2f", " s"),
+            _f(r["ego_reduction_pct"], ".1f", " %"),
+            f"{doc['paper']['ego_reduction_pct']:.1f} %",
+        ],
+        [
+            "merger passes the merge point",
+            _f(r["merger_pass_without_s"], ".2f", " s"),
+            _f(r["merger_pass_with_s"], ".2f", " s"),
+            _f(r["merger_reduction_pct"], ".1f", " %"),
+            f"{doc['paper']['merger_reduction_pct']:.1f} %",
+        ],
+        [
+            "task completed (last of the two)",
+            _f(r["task_without_s"], ".2f", " s"),
+            _f(r["task_with_s"], ".2f", " s"),
+            _f(r["task_reduction_pct"], ".1f", " %"),
+            f"{doc['paper']['task_reduction_pct']:.1f} %",
+        ],
+        ["ego merges", r["order_without"], r["order_with"], "", "behind → front"],
+    ]
+    lines += _table(["", "without prediction", "with prediction", "reduction", "paper"], rows, "lrrrr")
+    add("")
+    neg_wo, neg_wi = wo["negotiation"]["interval_s"], wi["negotiation"]["interval_s"]
+    add(
+        f"The ego's estimate of the merger converged at {_f(wi['ego_estimate_converged_s'], '.2f')} s "
+        f"(estimate {_alpha(wi['ego_estimate_of_merger'])}, truth {_alpha(wi['merger_true_alpha'])}), "
+        "from the merger's binding samples against the slow car "
+        f"(binding {_spans(wi['negotiation']['merger_slow_binding'])}). "
+        "Negotiation (the ego's row for the merger or the merger's row for the ego binds): "
+        f"{_f(neg_wo and neg_wo[0])}–{_f(neg_wo and neg_wo[1])} s without prediction, "
+        f"{_f(neg_wi and neg_wi[0])}–{_f(neg_wi and neg_wi[1])} s with it "
+        f"(the ego's row binds on {wi['negotiation']['ego_binding_steps']} steps with prediction, "
+        f"{wo['negotiation']['ego_binding_steps']} without)."
+        + (
+            " Both pass sooner with prediction at this start."
+            if (r["ego_reduction_pct"] or 0) > 0 and (r["merger_reduction_pct"] or 0) > 0
+            else ""
+        )
+    )
+    add("")
+    add("![prediction in the loop: timeline](loop_timeline.png)")
+    add("")
+    lines += _loop_distribution(lp)
+    if lp.get("pairwise", {}).get("runs"):
+        lines += _pairwise_section(lp["pairwise"])
+    if lp.get("ablations"):
+        add("**Why the estimator settings differ from the package defaults** (with prediction):")
         add("")
-        add("![learned alpha](prediction_alpha.png)")
+        lines += _ablation_table(lp["ablations"])
+        add("")
+        lines += _ablation_sentences(lp["ablations"])
         add("")
 
-    c = doc.get("classic")
-    if c:
-        add("## 2. Classic CBF sweep (`two_car.toml`)")
-        add("")
-        add(
-            "Ego on the main road, merger on the ramp with `kappa = 0.2 h`; both start 291.7 m from the "
-            "merge point at 15 m/s. The ego's style is varied: `gamma h` over `gamma`, `gamma h^3` on "
-            "the normalised basis (same `kappa` at the 30 m reference gap as `gamma h`) and literally "
-            "in SI units. *front*: the ego passes the merge point first; *deadlock*: neither passes "
-            "within the 25 s run."
-        )
-        add("")
-        lines += _sweep_table(c["linear"] + c["cubic_normalised"] + c["cubic_si"], "gamma")
-        add("")
-        flips = ", ".join(
-            f"between {f['from']:g} and {f['to']:g} ({f['orders'][0]} → {f['orders'][1]})"
-            for f in c["flips_gamma_h"]
-        )
-        add(
-            f"With `gamma h` the merge order flips {flips}: the larger `gamma`, the more aggressive "
-            "(the ego keeps its speed and the merger yields). At the merger's own `gamma` the symmetric "
-            "start makes both yield until they nearly stop: the deadlock the paper's adaptive rule is "
-            "meant to avoid. Once the ego is the more aggressive one it is never constrained at all, "
-            "so all larger `gamma` behave identically (19.35 s is free flow)."
-        )
-        add("")
-        changed = [e for e in c["order_effect"] if not e["same_order"]]
-        gaps = [
-            abs(e["ego_pass_h_s"] - e["ego_pass_h3_s"])
-            for e in c["order_effect"]
-            if e["same_order"] and e["ego_pass_h_s"] is not None and e["ego_pass_h3_s"] is not None
-        ]
-        same_gap = max(gaps) if gaps else None
-        add(
-            "The order alone (`h` vs `h^3` at the same `gamma`) changes the merge order at "
-            + (", ".join(f"`gamma` = {e['gamma']:g}" for e in changed) or "no `gamma`")
-            + ": `h^3` is stronger than `h` beyond the reference gap, where the negotiation starts, "
-            "and weaker inside it. Where `gamma h` already merges in front the two orders change the "
-            f"ego's pass time by at most {_f(same_gap)} s (the paper's 'too minor to tell'). In SI "
-            "units `gamma h^3` with any of these `gamma` never yields."
-        )
-        add("")
-        add("![classic CBF: distance over time](classic_distance.png)")
-        add("")
+    return lines
 
-    w = doc.get("weighting")
-    if w:
-        add("## 3. P-CBF weighting (`two_car.toml`)")
-        add("")
-        add(
-            f"`H = [h, h^3]`, weights `(1 - w, w)` summing to 1 on the normalised basis with "
-            f"`gamma0 = {w['gamma0']:g}` 1/s (`alpha = [gamma0 (1 - w), gamma0 w / h_ref²]`), from all "
-            "on `h` to all on `h^3`; the same merger and start as experiment 2."
-        )
-        add("")
-        lines += _sweep_table(w["normalised"], "w")
-        add("")
-        flips = ", ".join(f"between w = {f['from']:g} and {f['to']:g}" for f in w["flips"]) or "nowhere"
-        sw, so = w["spread_weighting"], w["spread_order_alone"]
-        add(
-            f"The merge order flips {flips}: with most weight on `h` the ego merges behind, with more "
-            "on `h^3` in front, as in the paper. Spread of behaviour: over the weightings the ego's "
-            f"pass time takes {sw['distinct_ego_pass_times']} distinct values over "
-            f"{_f(sw['ego_pass_spread_s'])} s and its minimum distance spans "
-            f"{_f(sw['min_distance_spread_m'])} m; the order alone (w = 0 against w = 1) gives "
-            f"{so['distinct_ego_pass_times']} values over {_f(so['ego_pass_spread_s'])} s and "
-            f"{_f(so['min_distance_spread_m'])} m. Intermediate weights produce behaviour neither pure "
-            "form has (just below the flip the ego yields longer than with either)."
-        )
-        add("")
-        add("Literal SI weights (`alpha = [1 - w, w]`):")
-        add("")
-        lines += _sweep_table(w["si"], "w")
-        add("")
-        add(
-            "With weights summing to 1 in SI units even `w = 0` is `gamma = 1` (five times the "
-            "merger's), so the ego never yields and every weighting behaves the same: the spread the "
-            "paper shows needs the terms on comparable scales."
-        )
-        add("")
-        add("![weighting: distance over time](weighting_distance.png)")
-        add("")
 
-    lp = doc.get("loop")
-    if lp:
-        add("## 4. Prediction in the loop (`in_the_loop.toml`)")
-        add("")
-        st = lp["styles"]
-        add(
-            "The merger (ramp, P-CBF, conservative `kappa = "
-            f"{_alpha(st.get('conservative'))} . H`) catches up with a slow SUMO-driven car (3 m/s, "
-            "accelerating at 1 m/s² up the ramp) in the first seconds, and the ego (main road, "
-            f"{lp['ego_start_m']:g} m into its lane, 2 m behind the merger in distance to the merge "
-            "point) watches. *With prediction* (`pcbf-adaptive`): the ego estimates the merger's style, "
-            "classifies it as conservative and answers with the aggressive style "
-            f"{_alpha(st.get('aggressive'))} (the mirror rule); before that it uses the conservative "
-            "default. *Without prediction* (`--set estimator.enabled=false`): both keep the "
-            "conservative style. Times are from t = 0 (all depart at 0) to the front bumper passing "
-            "x = 300 m; the task ends when the last of the two has passed."
-        )
-        add("")
-        r, wo, wi = lp["result"], lp["without"], lp["with"]
-        rows = [
-            [
-                "ego passes the merge point",
-                _f(r["ego_pass_without_s"], ".2f", " s"),
-                _f(r["ego_pass_with_s"], ".2f", " s"),
-                _f(r["ego_reduction_pct"], ".1f", " %"),
-                "39.6 %",
-            ],
-            [
-                "merger passes the merge point",
-                _f(r["merger_pass_without_s"], ".2f", " s"),
-                _f(r["merger_pass_with_s"], ".2f", " s"),
-                _f(r["merger_reduction_pct"], ".1f", " %"),
-                "10.1 %",
-            ],
-            [
-                "task completed (last of the two)",
-                _f(r["task_without_s"], ".2f", " s"),
-                _f(r["task_with_s"], ".2f", " s"),
-                _f(r["task_reduction_pct"], ".1f", " %"),
-                "16.1 %",
-            ],
-            ["ego merges", r["order_without"], r["order_with"], "", "behind → front"],
-        ]
-        lines += _table(["", "without prediction", "with prediction", "reduction", "paper"], rows, "lrrrr")
-        add("")
-        neg_wo, neg_wi = wo["negotiation"]["interval_s"], wi["negotiation"]["interval_s"]
-        add(
-            f"The ego's estimate of the merger converged at {_f(wi['ego_estimate_converged_s'], '.2f')} s "
-            f"(estimate {_alpha(wi['ego_estimate_of_merger'])}, truth {_alpha(wi['merger_true_alpha'])}), "
-            "from the merger's binding samples against the slow car "
-            f"(binding {_spans(wi['negotiation']['merger_slow_binding'])}). "
-            "Negotiation (the ego's row for the merger or the merger's row for the ego binds): "
-            f"{_f(neg_wo and neg_wo[0])}–{_f(neg_wo and neg_wo[1])} s without prediction, "
-            f"{_f(neg_wi and neg_wi[0])}–{_f(neg_wi and neg_wi[1])} s with it "
-            f"(the ego's row binds on {wi['negotiation']['ego_binding_steps']} steps with prediction, "
-            f"{wo['negotiation']['ego_binding_steps']} without). Without prediction both cars are "
-            "conservative and yield to each other for seconds before the merger goes first; with it the "
-            "ego keeps its speed and the merger yields once, so both pass sooner."
-        )
-        add("")
-        add("![prediction in the loop: timeline](loop_timeline.png)")
-        add("")
-        add(
-            "**How robust is it?** The same pair of runs with the ego starting elsewhere in its lane "
-            "(the merger and the slow car unchanged):"
-        )
-        add("")
-        lines += _loop_table(lp["sensitivity"])
-        add("")
-        add(
-            "Prediction makes the ego merge in front wherever the two conservative cars would otherwise "
-            "negotiate; when the ego starts too far back the merger is first anyway, when it starts "
-            "far enough ahead it is first even when conservative, and next to the symmetric start the "
-            "two conservative cars deadlock without prediction. The size of the reductions is set by "
-            "how long the conservative pair hesitates, so it varies strongly with the start: the "
-            "paper's 39.6 / 10.1 / 16.1 % are one such point. *Mirrored* marks a run in which the "
-            "merger's own estimate of the (unconstrained, aggressive) ego converged to ≈ its own style: "
-            "the ego's samples then lie on the merger's curve (see Setup)."
-        )
-        add("")
-        if lp.get("ablations"):
-            add("**Why the estimator settings differ from the package defaults** (with prediction):")
-            add("")
-            lines += _ablation_table(lp["ablations"])
-            add("")
-            add(
-                "With the defaults the ego's estimate of the merger is established from free-driving "
-                "samples at t ≈ 0 (≈ 0.207, not converging), so it never predicts; the merger's estimate "
-                "of the conservative ego converges and the merger turns aggressive. With "
-                "`converge_updates = 3` the merger's mirrored estimate of the ego converges, the merger "
-                "turns aggressive, the ego's frozen estimate is contradicted and dropped, and the ego "
-                "falls back to conservative."
-            )
-            add("")
+def _noise_part(doc: dict[str, Any], nz: dict[str, Any]) -> list[str]:
+    """Experiment 5."""
+    lines: list[str] = []
+    lines += _noise_section(nz)
 
+    return lines
+
+
+def _safety_section(doc: dict[str, Any]) -> list[str]:
+    """Safety over every run."""
+    lines: list[str] = []
+    add = lines.append
     add("## Safety in every run")
     add("")
     add(
@@ -414,19 +497,172 @@ def write_report(doc: dict[str, Any], out: Path) -> Path:
     ]
     lines += _table(header, _safety_rows(doc), "lrrrrrrrrr")
     add("")
+    totals = [doc[k]["safety"] for k in ("prediction", "classic", "weighting", "loop", "noise") if k in doc]
+    infeasible = sum(t["infeasible_steps"] for t in totals)
+    negative = sum(t["violating_steps"] for t in totals)
     add(
         "Infeasible steps happen where the paper's continuous-time condition meets bounded "
         "accelerations at a 0.01 s step: the `h^3`-heavy styles brake at `a_min` as their row starts "
-        "to bind, and a car ahead in a merge is asked to pull away faster than `a_max`. `h` stayed "
-        "non-negative in every one of them."
+        "to bind, and a car ahead in a merge is asked to pull away faster than `a_max`. "
+        + (
+            f"`h` stayed non-negative through all {infeasible} of them."
+            if negative == 0
+            else f"{negative} steps had `h < 0` (see the table)."
+        )
     )
     add("")
     if "classic" in doc or "weighting" in doc:
         add(f"`R_safe` = {_r_safe(doc):g} m is the dashed line in the distance figures.")
         add("")
-    path = out / "report.md"
-    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
-    return path
+    return lines
+
+
+def _loop_distribution(lp: dict[str, Any]) -> list[str]:
+    """The random starts: their table and what the distribution says (every number from the data)."""
+    dist, rng = lp["distribution"], lp["start_ranges"]
+    out = [
+        f"**How robust is it?** {dist['starts']} seeded random starts (seed {rng['seed']}): the ego at "
+        f"{rng['ego_pos_m'][0]:g}–{rng['ego_pos_m'][1]:g} m into its lane, the ego and the merger "
+        f"departing at {rng['speed_mps'][0]:g}–{rng['speed_mps'][1]:g} m/s (the slow car unchanged), "
+        "each without and with prediction"
+        + (
+            f", and with prediction again at {rng['noise']:g} m / {rng['noise']:g} m/s noise"
+            if rng["noise"]
+            else ""
+        )
+        + ":",
+        "",
+    ]
+    out += _loop_table(lp["starts"])
+    out.append("")
+    parts = []
+    for key, who in (
+        ("ego_reduction_pct", "ego"),
+        ("merger_reduction_pct", "merger"),
+        ("task_reduction_pct", "task"),
+    ):
+        q = dist[key]
+        parts.append(
+            f"{who} median {_f(q['median'], '.1f')} % "
+            f"(quartiles {_f(q['q1'], '.1f')} to {_f(q['q3'], '.1f')} %)"
+        )
+    out.append(
+        f"Reductions over the starts: {'; '.join(parts)}. Prediction changes the merge order in "
+        f"{_pct(dist['order_changed_share'])} of the starts (behind → front in "
+        f"{_pct(dist['behind_to_front_share'])}) and makes the ego or the merger slower in "
+        f"{_pct(dist['slower_share'])}"
+        + (
+            f"; with noise the merge order with prediction is the one without noise in "
+            f"{_pct(dist['noise_same_order_share'])} of {dist['noise_runs']} starts."
+            if dist.get("noise_runs")
+            else "."
+        )
+        + " The headline figures in the claims table are these medians, not a chosen start."
+    )
+    out.append("")
+    return out
+
+
+def _pairwise_section(pw: dict[str, Any]) -> list[str]:
+    out = [
+        "**The pairwise condition** (`adaptive.pairwise_row = true`: the paper's theorem, "
+        "`2 dx . u_i dt + (alpha_i - alpha_j) . H(h) >= 0` as an extra row once the partner's "
+        f"estimate has converged), with prediction, at the first {len(pw['runs'])} random starts:",
+        "",
+    ]
+    rows = [
+        [
+            str(r["start"]),
+            f"{r['order_without_row']} → {r['order']}",
+            _f(r["ego_pass_s"]),
+            _f(r["merger_pass_s"]),
+            str(r["pairwise_row_steps"]),
+            _f(r["min_distance_m"]),
+            str(r["safety"]["collisions"]),
+            str(r["safety"]["violating_steps"]),
+        ]
+        for r in pw["runs"]
+    ]
+    out += _table(
+        ["start", "ego merges (without → with the row)", "ego [s]", "merger [s]", "row steps",
+         "min distance [m]", "collisions", "steps with h < 0"],
+        rows,
+        "rlrrrrrr",
+    )  # fmt: skip
+    out.append("")
+    out.append(
+        f"The row was applied on {pw['row_steps']} vehicle-steps; {pw['collisions']} collisions and "
+        f"{pw['violating_steps']} steps with `h < 0` (min `h` {_f(pw['min_h_controlled_m2'], '.1f')} m²)."
+    )
+    out.append("")
+    return out
+
+
+def _ablation_sentences(rows: list[dict[str, Any]]) -> list[str]:
+    """What each ablation run shows, read from its row."""
+    out = []
+    for c in rows:
+        conv = c["ego_estimate_converged_s"]
+        mine = (
+            f"the ego's estimate of the merger converges at {conv:.2f} s"
+            if conv is not None
+            else "the ego's estimate of the merger never converges"
+        )
+        theirs = (
+            f"the merger's estimate of the ego converges to {_alpha(c['merger_estimate_of_ego'])} "
+            f"(the ego's style then: {_alpha(c['ego_true_alpha_then'])})"
+            if c["merger_estimate_of_ego"]
+            else "the merger's estimate of the ego does not converge"
+        )
+        out.append(
+            f"- {c['ablation']}, ego start {c['ego_start_m']:g} m: {mine}; {theirs}; the ego merges "
+            f"{c['order_with']} (without prediction: {c['order_without']})."
+        )
+    return out
+
+
+def _noise_section(nz: dict[str, Any]) -> list[str]:
+    out = [
+        "## 5. Style prediction through noisy, late messages (`prediction.toml` + `[observation]`)",
+        "",
+        "Every car perceives the others through V2V-like messages with Gaussian errors on positions "
+        "(per axis) and speeds and a latency (`sumo_pcbf.observation`); the P-CBF rows add the "
+        "perception margin, the estimator weighs each sample by its noise-propagated variance. "
+        "*Answered right*: the in-the-loop experiment's adaptive rule, given the observer's final "
+        "estimate, picks the answer the target's true `alpha` calls for. *Elapsed steps*: from the "
+        "start of the target's interaction to the first converged estimate the observer holds.",
+        "",
+    ]
+    rows = [
+        [
+            f"{e['position_noise_m']:g}",
+            f"{e['latency_s']:g}",
+            str(e["trials"]),
+            _pct(e["converged_fraction"]),
+            _pct(e["classification_accuracy"]),
+            _f(e["rmse_mean"], ".2e"),
+            _f(e["rmse_max"], ".2e"),
+            _f(e["kappa_error_median"], ".3f"),
+            _f(e["kappa_error_max"], ".3f"),
+            _f(e["median_convergence_steps"], ".0f"),
+            str(e["safety"]["collisions"]),
+            _f(e["safety"]["min_h_controlled_m2"], ".1f"),
+        ]
+        for e in nz["levels"]
+    ]
+    out += _table(
+        ["noise [m, m/s]", "latency [s]", "trials", "converged", "answered right", "RMSE mean",
+         "RMSE max", "median |kappa err|", "max |kappa err|", "median elapsed steps", "collisions",
+         "min h [m²]"],
+        rows,
+        "rrrrrrrrrrrr",
+    )  # fmt: skip
+    out += ["", "![noise: RMSE and accuracy](noise.png)", ""]
+    return out
+
+
+def _pct(x: float | None) -> str:
+    return "n/a" if x is None else f"{100.0 * x:.0f} %"
 
 
 def _spans(segments: list[list[float]]) -> str:
@@ -480,7 +716,7 @@ def _mirrored(c: dict[str, Any]) -> str:
 
 def _loop_table(rows: list[dict[str, Any]]) -> list[str]:
     header = [
-        "ego start [m]",
+        "start",
         "ego merges (without → with)",
         "ego [s]",
         "merger [s]",
@@ -492,10 +728,16 @@ def _loop_table(rows: list[dict[str, Any]]) -> list[str]:
     ]
     out = []
     for c in rows:
+        start = f"{c['ego_start_m']:g} m"
+        if c.get("ego_speed_mps") is not None:
+            start += f", {c['ego_speed_mps']:g} / {c['merger_speed_mps']:g} m/s"
+        order = f"{c['order_without']} → {c['order_with']}"
+        if c.get("order_with_noise") is not None:
+            order += f" (noise: {c['order_with_noise']})"
         out.append(
             [
-                f"{c['ego_start_m']:g}",
-                f"{c['order_without']} → {c['order_with']}",
+                start,
+                order,
                 f"{_f(c['ego_pass_without_s'])} → {_f(c['ego_pass_with_s'])}",
                 f"{_f(c['merger_pass_without_s'])} → {_f(c['merger_pass_with_s'])}",
                 f"{_f(c['task_without_s'])} → {_f(c['task_with_s'])}",
@@ -568,7 +810,35 @@ def write_figures(doc: dict[str, Any], out: Path) -> list[str]:
         written.append(_fig_weighting(plt, doc["weighting"], out))
     if "loop" in doc:
         written.append(_fig_loop(plt, doc["loop"], out))
+    if "noise" in doc:
+        written.append(_fig_noise(plt, doc["noise"], out))
     return written
+
+
+def _fig_noise(plt, nz: dict[str, Any], out: Path) -> str:
+    """RMSE and the adaptive rule's accuracy against the noise level, one line per latency."""
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9, 3.4))
+    for lat in sorted({e["latency_s"] for e in nz["levels"]}):
+        rows = [e for e in nz["levels"] if e["latency_s"] == lat]
+        # The exact level sits at the left edge of the log axis.
+        x = [max(e["position_noise_m"], 1e-4) for e in rows]
+        ax1.plot(x, [e["rmse_mean"] for e in rows], "o-", label=f"latency {lat:g} s")
+        ax2.plot(
+            x, [100 * (e["classification_accuracy"] or 0) for e in rows], "o-", label=f"latency {lat:g} s"
+        )
+        ax2.plot(x, [100 * (e["converged_fraction"] or 0) for e in rows], "x--", alpha=0.6,
+                 label=f"converged, latency {lat:g} s")  # fmt: skip
+    for ax in (ax1, ax2):
+        ax.set_xscale("log")
+        ax.set_xlabel("position / speed noise [m, m/s] (0 drawn at 1e-4)")
+    ax1.set_yscale("log")
+    ax1.set_ylabel("mean RMSE of alpha")
+    ax2.set_ylabel("trials [%]")
+    ax2.set_ylim(0, 105)
+    ax2.legend(fontsize=7)
+    ax1.legend(fontsize=7)
+    fig.suptitle("Style prediction through noisy messages")
+    return _save(plt, fig, out / "noise.png")
 
 
 def _save(plt, fig, path: Path) -> str:
