@@ -110,6 +110,7 @@ LOOK_AHEAD_S = 10.0 * LC_STRATEGIC
 *due*: the vehicle falls back behind a target-lane follower that blocks it, and a controlled
 follower lets it in."""
 RELEASE_EVERY_S = 10.0  # [s] how often the estimator frees the pairs of vehicles that left
+NEVER = np.iinfo(np.int64).min  # the step tag of a ring entry never written
 """Vehicles ahead whose bodies overlap the ego's path within this many ``R_safe`` are conflict pairs
 even where the lane graph does not relate them (two branches of a diverge that still overlap)."""
 ROW_MARGIN_M = 1e-3
@@ -486,7 +487,8 @@ class PcbfController:
         self.sample_lag = self.latency_steps + self.smoothing_steps + 1
         self.gate_offsets = gate_offsets(self.smoothing_steps)
         self._speed_ring = np.zeros((64, self.sample_lag + self.smoothing_steps + 2))
-        self._speed_ring_step = np.full(self._speed_ring.shape, -1, dtype=np.int64)
+        # Step tags of the ring's entries; "never written" must not match any step (-1 included).
+        self._speed_ring_step = np.full(self._speed_ring.shape, NEVER, dtype=np.int64)
         self.step_index = 0
         self._release_every = max(1, round(RELEASE_EVERY_S / self.dt))
         self._released_to = 0  # vehicles last seen before this step have been released
@@ -1094,7 +1096,7 @@ class PcbfController:
         if uid.size and int(uid.max()) >= self._speed_ring.shape[0]:
             grow = max(2 * self._speed_ring.shape[0], int(uid.max()) + 1) - self._speed_ring.shape[0]
             self._speed_ring = np.pad(self._speed_ring, ((0, grow), (0, 0)))
-            self._speed_ring_step = np.pad(self._speed_ring_step, ((0, grow), (0, 0)), constant_values=-1)
+            self._speed_ring_step = np.pad(self._speed_ring_step, ((0, grow), (0, 0)), constant_values=NEVER)
         col = self.step_index % self._speed_ring.shape[1]
         self._speed_ring[uid, col] = np.where(self._sent[2], self._sent[1], np.nan)
         self._speed_ring_step[uid, col] = self.step_index
@@ -1258,9 +1260,10 @@ class PcbfController:
         runs this package's P-CBF at the observer's ``R_safe``, step and row margins (the rule of
         :func:`row_margin` plus the perception margin against k); its partners are its leader and
         merge partners from lanes and positions alone (``pairs.conflict_pairs``, no route); its
-        acceleration limits are its vType's. Noisy speeds: j's acceleration is the centred slope of
-        its speeds over ``2D + 1`` steps, and a sample is used only while that shows j braking
-        (beyond ``noise_sigmas`` standard errors, and as far from its vType's hardest braking).
+        acceleration limits are its vType's. Noisy speeds: j's acceleration is the slope of its
+        message speeds over the ``2D`` steps around the sampled one (without the two it is made
+        of), and a sample is used only while that shows j braking and not at its vType's hardest
+        braking (:func:`~sumo_pcbf.estimator.unusable_samples`).
         """
         lag = self.sample_lag
         if len(self.history) < lag:
@@ -1374,7 +1377,9 @@ class PcbfController:
         """Free the estimator's pairs of vehicles not seen since before the last step (they left
         the network, or teleport), so that its memory follows the vehicles on the network."""
         seen = self.registry.seen_step[: len(self.registry.names)]
-        last = self.step_index - 1
+        # The estimator samples steps sample_lag back: a vehicle is gone for it only once that
+        # step is past its last sighting (else a sample would create its slot again).
+        last = self.step_index - self.sample_lag
         gone = ((seen >= self._released_to) & (seen < last)).nonzero()[0]
         self._released_to = last
         if gone.size:

@@ -663,7 +663,7 @@ class StyleEstimator:
 
     def _most_binding(self, slots: IntArray, h: FloatArray, y: FloatArray, gated: BoolArray) -> BoolArray:
         """With noisy samples, one sample per pair and step: the partner whose row is nearest to
-        binding, ``y - kappa(h)`` largest (``y / h`` before the pair has an estimate). A target has
+        binding, ``(y - kappa(h)) / y`` largest (``y / h`` before the pair has an estimate). A target has
         one row binding at a time; its other partners' samples lie below the envelope by less
         than the noise can tell apart when they are near, and would bias the fit."""
         score = np.full(h.size, -np.inf)
@@ -902,14 +902,16 @@ class StyleEstimator:
             self._n_used[s] = keep[ok].sum(axis=1)
             self._established[s] = True
             self._stable[s] = 0
+            self._above_run[s] = 0  # a fresh fit starts without contradictions
         return ok
 
     def _solve(self, s: IntArray) -> None:
         """Re-solve ``R theta = r`` for the given pairs; update their uncertainty and convergence.
 
         An update leaves an estimate *unchanged* when ``theta`` moved by at most ``converge_tol``
-        (relative), or -- noisy data, where ``theta`` never stops moving -- when ``kappa(h_ref)``
-        moved by less than its own standard error and that error is at most ``converge_rel_se``.
+        (relative), or -- for a pair fed noisy samples, whose ``theta`` never stops moving -- when
+        ``kappa(h_ref)`` moved by less than its own standard error and that error is at most
+        ``converge_rel_se`` (exact pairs keep the first rule alone).
         """
         cfg = self.config
         R = self._R[s]
@@ -923,7 +925,8 @@ class StyleEstimator:
         strength = np.einsum("sq,sq->s", z_ref, theta)  # kappa(reference) / h_ref
         rel_se = self._kappa_se(R, z_ref) / np.maximum(np.abs(strength), 1e-300)
         moved = np.abs(strength - np.einsum("sq,sq->s", z_ref, old)) / np.maximum(np.abs(strength), 1e-300)
-        unchanged = (change <= cfg.converge_tol) | ((moved <= rel_se) & (rel_se <= cfg.converge_rel_se))
+        by_error = self._noisy[s] & (moved <= rel_se) & (rel_se <= cfg.converge_rel_se)
+        unchanged = (change <= cfg.converge_tol) | by_error
         self._stable[s] = np.where(unchanged, self._stable[s] + 1, 0)
         self._theta[s] = theta
         self._rel_se[s] = rel_se

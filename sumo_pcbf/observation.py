@@ -25,7 +25,8 @@ be wrong by, at ``margin_sigmas`` standard deviations (a chance constraint per p
 with ``z = margin_sigmas``: the position error of the neighbour along the line between the two
 (one axis of an isotropic error), its speed error carried over the message's age and the step, and
 what an acceleration of up to ``a_w`` (the neighbour's emergency deceleration) moves it while the
-message ages (dead reckoning assumes constant speed). With exact, fresh messages ``m = 0``.
+message ages (dead reckoning assumes constant speed; for a fresh message, ``age = 0``, that term is
+the rows' own one-step margin and is left out here). With exact, fresh messages ``m = 0``.
 """
 
 from __future__ import annotations
