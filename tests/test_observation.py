@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from sumo_pcbf.errors import ScenarioError
-from sumo_pcbf.estimator import EstimatorConfig, StyleEstimator
+from sumo_pcbf.estimator import EstimatorConfig, SampleNoise, StyleEstimator
 from sumo_pcbf.observation import (
     ObservationModel,
     Perception,
@@ -181,3 +181,39 @@ def test_a_mismatched_radius_degrades_the_estimate_without_a_false_certainty():
         k_hat = float(z @ est.theta(slot)[0] * est.h_ref(slot)[0])
         # The linear style 0.5 and a timid 0.2 are told apart at a 15 m gap.
         assert abs(np.log(k_hat / (0.5 * h))) < abs(np.log(k_hat / (0.2 * h)))
+
+
+def _feed(est, slot, alpha, hs, rng, sd=1.0, offset=0.0):
+    for h in hs:
+        y = kappa(np.asarray(alpha, dtype=np.float64), h) + offset + rng.normal(0.0, sd)
+        noise = SampleNoise(np.array([sd**2]), np.array([0.0]), np.array([0.0]))
+        est.update(slot, np.array([h]), np.array([y]), None, None, noise)
+
+
+def _kappa_ratio(est, slot, alpha):
+    href = est.h_ref(slot)[0]
+    return est.theta(slot)[0].sum() * href / kappa(np.asarray(alpha, dtype=np.float64), href)
+
+
+def test_a_noisy_estimate_follows_a_style_change_with_bounded_memory():
+    """Converged on one style, the pair is contradicted by a sustained run of samples above it and
+    re-established from its window on the new style."""
+    rng = np.random.default_rng(0)
+    est = StyleEstimator(EstimatorConfig(q=3))
+    slot = est.slots([1], [0])
+    _feed(est, slot, [0.2], np.linspace(900.0, 500.0, 200), rng)
+    assert est.converged(slot)[0] and abs(_kappa_ratio(est, slot, [0.2]) - 1) < 0.01
+    _feed(est, slot, [0.5], np.linspace(500.0, 200.0, 300), rng)
+    assert est.converged(slot)[0] and abs(_kappa_ratio(est, slot, [0.5]) - 1) < 0.01
+
+
+def test_a_single_noisy_outlier_above_does_not_reopen_a_converged_estimate():
+    rng = np.random.default_rng(1)
+    est = StyleEstimator(EstimatorConfig(q=3))
+    slot = est.slots([1], [0])
+    _feed(est, slot, [0.2], np.linspace(900.0, 500.0, 200), rng)
+    before = est.theta(slot)[0].copy()
+    _feed(est, slot, [0.2], [495.0], rng, offset=50.0)  # a saturated step the gates let through
+    _feed(est, slot, [0.2], np.linspace(490.0, 450.0, 20), rng)
+    assert est.converged(slot)[0]
+    np.testing.assert_array_equal(est.theta(slot)[0], before)
