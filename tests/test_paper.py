@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from sumo_pcbf.experiments import paper as P
+from sumo_pcbf.experiments import paper_experiments, paper_runner
 from sumo_pcbf.pcbf import kappa, validate_alpha
 from sumo_pcbf.scenario import load_scenario
 
@@ -62,9 +63,9 @@ def test_segments_join_short_gaps_and_flips_name_the_change():
     mask[10:20] = True
     mask[21:30:2] = True  # chatter: every other step, joined
     mask[60:62] = True
-    assert P._segments(t, mask) == [[0.1, 0.29], [0.6, 0.61]]
+    assert paper_runner._segments(t, mask) == [[0.1, 0.29], [0.6, 0.61]]
     rows = [{"w": 0.0, "order": "behind"}, {"w": 0.5, "order": "behind"}, {"w": 1.0, "order": "front"}]
-    assert P._flips(rows, "w") == [{"from": 0.5, "to": 1.0, "orders": ["behind", "front"]}]
+    assert paper_experiments._flips(rows, "w") == [{"from": 0.5, "to": 1.0, "orders": ["behind", "front"]}]
 
 
 def test_cli_parses_the_paper_command():

@@ -10,20 +10,10 @@ from typing import Any
 
 import numpy as np
 
-from .paper_runner import (  # noqa: F401
-    CAR_LENGTH_M,
-    H_TOL_M2,
-    MERGE_X_M,
-    SERIES_EVERY,
-    STOP_TAIL_S,
+from .paper_runner import (
     _execute,
-    _finite,
-    _Recorder,
-    _run_case,
     _safety_total,
-    _segments,
     _styles,
-    _write_route_variant,
     _yardstick,
     scenario_path,
 )
