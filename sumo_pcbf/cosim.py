@@ -63,7 +63,15 @@ from numpy.typing import NDArray
 
 from .adaptive import StyleTable, pairwise_rows
 from .audit import AuditInput, SafetyAudit, conflict_mask, near_pairs, pair_radius
-from .estimator import EstimatorConfig, StyleEstimator, style_samples, unusable_samples
+from .braking import braking_barrier, braking_rows, pair_inputs
+from .disturbance import BrakeEvents
+from .estimator import (
+    EstimatorConfig,
+    StyleEstimator,
+    braking_style_samples,
+    style_samples,
+    unusable_samples,
+)
 from .observation import Perception, gate_offsets, gate_slope_se, gate_slopes
 from .pairs import (
     KIND_FOLLOWER,
@@ -75,7 +83,8 @@ from .pairs import (
     conflict_pairs,
 )
 from .pcbf import pad_alphas, pair_rows
-from .safety_filter import FilterProblem, FilterResult, FilterStatus, make_filter
+from .safety_filter import C_EPS, FilterProblem, FilterResult, FilterStatus, make_filter
+from .scenario import SUMO_CONTROLLERS, baseline_type_id
 from .stops import can_stop, stop_accel_bound
 
 _RELAXED, _FALLBACK = int(FilterStatus.RELAXED), int(FilterStatus.FALLBACK)
@@ -87,6 +96,11 @@ BoolArray = NDArray[np.bool_]
 __all__ = ["PcbfController", "StepRecord", "assignment"]
 
 LC_MODE_STRATEGIC = 513  # strategic changes only, respecting the speed/brake gaps of others
+LC_MODE_ALL = 597
+"""Strategic, cooperative, speed-gain and keep-right changes (SUMO's own drivers make all four),
+respecting the speed/brake gaps of others: ``control.lane_changes = "all"``. Measured on the
+default on-ramp at 5600 veh/h and penetration 1.0 with the braking barrier: 4815 veh/h against
+4320 with strategic changes only (the right lane took the whole ramp flow)."""
 LC_MODE_BLOCKED = 0
 SPEED_MODE_TAKEOVER = 32  # no SUMO clamps: the commanded acceleration is realised exactly
 SPEED_MODE_YIELD = 9  # safe speed + right of way: SUMO may slow the command down, never speed it up
@@ -181,6 +195,7 @@ class StepRecord:
     audit_j: IntArray = field(default_factory=lambda: np.zeros(0, np.intp))
     audit_h: FloatArray = field(default_factory=lambda: np.zeros(0))
     audit_violation: BoolArray = field(default_factory=lambda: np.zeros(0, bool))
+    left_safe_set: int = 0  # controlled row pairs in the barrier's safe set last step, not now
 
 
 @dataclass
@@ -308,6 +323,16 @@ def pair_geometry(
     return PairGeometry(x_i, x_j, r, dist, dist * dist - r * r)
 
 
+def _braking_bound(rows) -> FloatArray:
+    """The largest acceleration [m/s^2] both braking-barrier rows of each pair admit."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        style = np.where(rows.c > 0, rows.d / rows.c, np.where(rows.d >= 0, np.inf, -np.inf))
+        safe = np.where(
+            rows.c_safe > 0, rows.d_safe / rows.c_safe, np.where(rows.d_safe >= 0, np.inf, -np.inf)
+        )
+    return np.minimum(style, safe)
+
+
 def _sorted_pairs(ego, other, kind, gap) -> ConflictPairs:
     order = np.lexsort((other, kind, ego))
     return ConflictPairs(ego=ego[order], other=other[order], kind=kind[order], gap_m=gap[order])
@@ -392,6 +417,7 @@ class PcbfController:
         on_step=None,
         rules: Any = None,
         ballistic: bool = False,
+        baseline_types: frozenset[str] = frozenset(),
     ) -> None:
         self.scenario = scenario
         self.table = table
@@ -402,7 +428,11 @@ class PcbfController:
         self.dt = float(scenario.simulation.step_length_s)
         self.ballistic = bool(ballistic)
         self.row_margin = row_margin(float(ctrl.a_min_mps2), self.dt, self.ballistic)
-        self.takeover = ctrl.controller != "sumo"
+        self.braking = ctrl.barrier == "braking"
+        self.braking_ego = ctrl.braking_ego
+        self.lc_mode = LC_MODE_ALL if ctrl.lane_changes == "all" else LC_MODE_STRATEGIC
+        self.takeover = ctrl.controller not in SUMO_CONTROLLERS
+        self.baseline_types = frozenset(baseline_types)  # vType copies SUMO's ACC / CACC drives
         self.adaptive = ctrl.controller == "pcbf-adaptive"
         self.a_min = float(ctrl.a_min_mps2)
         self.a_max = float(ctrl.a_max_mps2)
@@ -511,7 +541,18 @@ class PcbfController:
             "estimator_samples": 0,
             "estimator_accepted": 0,
             "pairwise_row_steps": 0,  # rows of the paper's pairwise condition applied
+            "emergency_brakings": 0,  # vehicle-steps whose filter bound widened to emergencyDecel
+            "invariance_pair_steps": 0,  # controlled row pairs in the safe set the step before
+            "invariance_kept": 0,  # ... that are still in it
+            "disturbance_events": 0,  # hard-braking events started (the brake test)
         }
+        self._safe_keys = np.zeros(0, np.int64)
+        self._left_safe_set = 0
+        dist = getattr(scenario, "disturbance", None)
+        self.brake_events = (
+            BrakeEvents(dist, self.dt, self.seed) if dist is not None and dist.active else None
+        )
+        self._overridden: set[str] = set()  # SUMO-driven vehicles braking in an event
         self.cavs_inserted = 0
         self.designated_inserted = 0
 
@@ -588,12 +629,16 @@ class PcbfController:
             reg.a_min[u] = max(self.a_min, -reg.decel[u])
             reg.a_max[u] = min(self.a_max, reg.accel[u])
             self.designated_inserted += int(reg.designated[u])
+            if reg.designated[u] and self.baseline_types:
+                baseline = baseline_type_id(vtype, self.scenario.control.controller)
+                if baseline in self.baseline_types:
+                    V.setType(vid, baseline)
             if reg.controlled[u]:
                 self.cavs_inserted += 1
                 V.setSpeedMode(vid, SPEED_MODE_TAKEOVER)
                 reg.speed_mode[u] = SPEED_MODE_TAKEOVER
-                V.setLaneChangeMode(vid, LC_MODE_STRATEGIC)
-                reg.lc_mode[u] = LC_MODE_STRATEGIC
+                V.setLaneChangeMode(vid, self.lc_mode)
+                reg.lc_mode[u] = self.lc_mode
                 V.setParameter(vid, "laneChangeModel.lcStrategic", LC_STRATEGIC_PARAM)
                 V.setColor(vid, (0, 160, 255, 255))
 
@@ -676,6 +721,71 @@ class PcbfController:
             self.dt,
         )
 
+    def _braking_inputs(self, snap, e_idx, o_idx, centre_e, centre_o, velocity_o, r, velocity_e=None):
+        """Gap beyond the radius, speeds, decelerations and direction cosines of pairs (ego ``e``,
+        other ``o`` ahead) for :mod:`sumo_pcbf.braking`, from the given positions and velocities
+        (the ego's own velocity by default): the arguments of :func:`~sumo_pcbf.braking.braking_rows`
+        up to the style."""
+        reg, uid = self.registry, snap.uid
+        p = pair_inputs(
+            centre_e, snap.velocity[e_idx] if velocity_e is None else velocity_e, centre_o, velocity_o, r
+        )
+        decel_e = reg.emergency_decel[uid[e_idx]]
+        if self.braking_ego == "comfortable":
+            decel_e = np.where(snap.controlled[e_idx], -reg.a_min[uid[e_idx]], decel_e)
+        decel_o = reg.emergency_decel[uid[o_idx]]
+        return p.gap, p.speed_e, p.speed_o, decel_e, decel_o, p.cos_e, p.cos_o
+
+    def _braking_pair_rows(self, snap, pairs: ConflictPairs, geo: PairGeometry, alpha: FloatArray, sel):
+        """Braking-barrier rows (:func:`sumo_pcbf.braking.braking_rows`) of the pairs ``sel``, with
+        the others where the ego perceives them and the radius grown by the perception margin."""
+        e_idx, o_idx = pairs.ego[sel], pairs.other[sel]
+        gap, v_e, v_o, b_e, b_o, cos_e, cos_o = self._braking_inputs(
+            snap,
+            e_idx,
+            o_idx,
+            geo.x_i[sel],
+            geo.x_j[sel],
+            self._seen_velocity[o_idx],
+            geo.r[sel] + ROW_MARGIN_M,
+        )
+        a_lo = -np.minimum(b_e, b_o)
+        a_hi = self.registry.a_max[snap.uid[e_idx]]
+        return braking_rows(
+            gap, v_e, v_o, b_e, b_o, cos_e, cos_o, alpha[e_idx], a_lo, a_hi, self.dt, self.ballistic
+        )
+
+    def _true_barrier(self, snap, pairs: ConflictPairs, true_geo: PairGeometry, sel) -> FloatArray:
+        """The barrier in use of the pairs ``sel`` on SUMO's true states (for the invariance rate)."""
+        if not self.braking:
+            return true_geo.h[sel]
+        e_idx, o_idx = pairs.ego[sel], pairs.other[sel]
+        gap, v_e, v_o, b_e, b_o, cos_e, cos_o = self._braking_inputs(
+            snap, e_idx, o_idx, true_geo.x_i[sel], true_geo.x_j[sel], snap.velocity[o_idx], true_geo.r[sel]
+        )
+        ahead = np.einsum("pk,pk->p", true_geo.x_j[sel] - true_geo.x_i[sel], snap.heading[e_idx]) > 0
+        h = braking_barrier(gap, v_e, v_o, np.minimum(b_e, b_o), b_o, cos_e, cos_o, self.dt, self.ballistic)
+        # Pairs behind keep the paper's barrier (its sign is what the set is).
+        return np.where(ahead, h, true_geo.h[sel])
+
+    def _forward_invariance(self, snap, pairs: ConflictPairs, true_geo: PairGeometry) -> None:
+        """Count the controlled row pairs that were in the safe set last step (true states) and
+        whether they still are: ``forward_invariance_rate`` = stayed / started safe."""
+        ri = self._row_pairs
+        uid = snap.uid
+        keys = uid[pairs.ego[ri]].astype(np.int64) * (1 << 32) + uid[pairs.other[ri]]
+        h = self._true_barrier(snap, pairs, true_geo, ri) if ri.size else np.zeros(0)
+        prev = self._safe_keys
+        self._left_safe_set = 0
+        if prev.size and keys.size:
+            at = np.minimum(np.searchsorted(prev, keys), prev.size - 1)
+            was_safe = prev[at] == keys
+            kept = int(np.count_nonzero(was_safe & (h >= 0)))
+            self._left_safe_set = int(np.count_nonzero(was_safe)) - kept
+            self.counters["invariance_pair_steps"] += int(np.count_nonzero(was_safe))
+            self.counters["invariance_kept"] += kept
+        self._safe_keys = np.unique(keys[h >= 0])
+
     def _stop_points(self, snap, pairs: ConflictPairs) -> FloatArray:
         """Distance [m] to the nearest point each vehicle must stop before (inf: none).
 
@@ -741,11 +851,25 @@ class PcbfController:
         local[ci] = np.arange(ci.size)
         row_veh, row_c, row_d = [], [], []
         self._row_pairs = ri  # the pairs whose rows come first, in this order
+        self._braking_rows = np.zeros(0, np.intp)
+        safety = None
         if ri.size:
             rows = self._pair_rows(snap, pairs, geo, alpha, ri)
+            c, d = rows.c, rows.d
+            if self.braking:
+                # Pairs with the other ahead along the ego's heading get the braking barrier (the
+                # ego is the follower, responsible for the gap): its style row in place of the
+                # paper's, and its safety row after all others. Merge partners behind keep the
+                # paper's row (the one ahead may still speed up to stay clear of them).
+                ahead = c > 0
+                if ahead.any():
+                    brk = self._braking_pair_rows(snap, pairs, geo, alpha, ri[ahead])
+                    c, d = c.copy(), d.copy()
+                    c[ahead], d[ahead] = brk.c, brk.d
+                    safety = (local[pairs.ego[ri[ahead]]], brk.c_safe, brk.d_safe, ahead.nonzero()[0])
             row_veh.append(local[pairs.ego[ri]])
-            row_c.append(rows.c)
-            row_d.append(rows.d)
+            row_c.append(c)
+            row_d.append(d)
         # Stop points: keep the vehicle able to stop before them at its hardest braking.
         stopping = (controlled & np.isfinite(stop_m)).nonzero()[0]
         if stopping.size:
@@ -778,6 +902,12 @@ class PcbfController:
             row_c.append(c)
             row_d.append(d)
             self.counters["pairwise_row_steps"] += int(e_idx.size)
+        if safety is not None:
+            first = sum(v.size for v in row_veh)
+            row_veh.append(safety[0])
+            row_c.append(safety[1])
+            row_d.append(safety[2])
+            self._braking_rows = np.concatenate([safety[3], first + np.arange(safety[0].size)])
         if not row_veh:
             return np.zeros(0, np.intp), np.zeros(0), np.zeros(0)
         return np.concatenate(row_veh), np.concatenate(row_c), np.concatenate(row_d)
@@ -969,10 +1099,15 @@ class PcbfController:
         blocking[lc[(geo.h[lc] < 0) | (self._landed_h(snap, pairs, geo, lc) < 0)]] = True
         ahead, behind = lc[pairs.gap_m[lc] > 0], lc[pairs.gap_m[lc] <= 0]
         if ahead.size:
-            rows = self._pair_rows(snap, pairs, geo, alpha, ahead)
-            brake = rows.c > 0
-            with np.errstate(divide="ignore", invalid="ignore"):
-                needed = rows.d / rows.c
+            if self.braking:
+                brk = self._braking_pair_rows(snap, pairs, geo, alpha, ahead)
+                brake = np.ones(ahead.size, dtype=bool)
+                needed = _braking_bound(brk)
+            else:
+                rows = self._pair_rows(snap, pairs, geo, alpha, ahead)
+                brake = rows.c > 0
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    needed = rows.d / rows.c
             ego = pairs.ego[ahead]
             blocking[ahead[brake & (needed < share[ego] * reg.a_min[uid[ego]])]] = True
         if behind.size:
@@ -989,20 +1124,36 @@ class PcbfController:
                 self._seen_margin[fol],
             )
             style = np.where(np.isnan(alpha[fol]), alpha[ego], alpha[fol])
-            rows = pair_rows(
-                g.x_i,
-                self._seen_velocity[fol],
-                snap.heading[fol],
-                g.x_j,
-                snap.velocity[ego],
-                style,
-                g.r + self.row_margin,
-                self.dt,
-            )
-            with np.errstate(divide="ignore", invalid="ignore"):
-                needed = rows.d / rows.c
             a_min_f = np.where(snap.controlled[fol], reg.a_min[uid[fol]], -reg.decel[uid[fol]])
-            blocking[behind[(rows.c > 0) & (needed < share[ego] * a_min_f)]] = True
+            if self.braking:
+                # The follower's braking-barrier rows with the ego as its leader.
+                inputs = self._braking_inputs(
+                    snap,
+                    fol,
+                    ego,
+                    g.x_i,
+                    g.x_j,
+                    snap.velocity[ego],
+                    g.r + ROW_MARGIN_M,
+                    self._seen_velocity[fol],
+                )
+                b_lo = -np.minimum(inputs[3], inputs[4])
+                brk = braking_rows(*inputs, style, b_lo, reg.accel[uid[fol]], self.dt, self.ballistic)
+                blocking[behind[_braking_bound(brk) < share[ego] * a_min_f]] = True
+            else:
+                rows = pair_rows(
+                    g.x_i,
+                    self._seen_velocity[fol],
+                    snap.heading[fol],
+                    g.x_j,
+                    snap.velocity[ego],
+                    style,
+                    g.r + self.row_margin,
+                    self.dt,
+                )
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    needed = rows.d / rows.c
+                blocking[behind[(rows.c > 0) & (needed < share[ego] * a_min_f)]] = True
         blocked = np.zeros(n, dtype=bool)
         blocked[pairs.ego[blocking]] = True
         open_ = pending & ~blocked
@@ -1017,7 +1168,7 @@ class PcbfController:
         ci = snap.controlled.nonzero()[0]
         set_accelerations(sim, snap.ids, ci, accel, self.dt)
         reg, uid = self.registry, snap.uid
-        want = np.where(pending & ~lc_open, LC_MODE_BLOCKED, LC_MODE_STRATEGIC)
+        want = np.where(pending & ~lc_open, LC_MODE_BLOCKED, self.lc_mode)
         change = (snap.controlled & (reg.lc_mode[uid] != want)).nonzero()[0]
         V = sim.vehicle
         for k in change.tolist():
@@ -1028,6 +1179,36 @@ class PcbfController:
         for k in (snap.controlled & (reg.speed_mode[uid] != mode)).nonzero()[0].tolist():
             V.setSpeedMode(snap.ids[k], int(mode[k]))
             reg.speed_mode[uid[k]] = mode[k]
+
+    def _disturb(self, sim: ModuleType, snap, accel: FloatArray) -> FloatArray:
+        """The brake test (:mod:`sumo_pcbf.disturbance`): vehicles in a hard-braking event brake at
+        its deceleration whatever their controller says; SUMO-driven ones are commanded the same
+        speed with SUMO's checks off, and handed back to SUMO when the event ends."""
+        events = self.brake_events
+        braking = events.step(self.step_index, snap.uid)
+        self.counters["disturbance_events"] = events.started
+        decel = events.decel_of(self.registry.emergency_decel[snap.uid])
+        target = np.maximum(snap.speed - decel * self.dt, 0.0)
+        ci = snap.controlled.nonzero()[0]
+        if ci.size:
+            accel = np.where(braking[ci], (target[ci] - snap.speed[ci]) / self.dt, accel)
+            self._a_lo_used = np.minimum(self._a_lo_used, accel)  # the event's braking, not the filter's
+        V = sim.vehicle
+        others = braking & ~snap.controlled
+        now = set()
+        for k in others.nonzero()[0].tolist():
+            vid = snap.ids[k]
+            if vid not in self._overridden:
+                V.setSpeedMode(vid, 0)
+            V.setSpeed(vid, float(target[k]))
+            now.add(vid)
+        present = set(snap.ids) if self._overridden - now else set()
+        for vid in self._overridden - now:
+            if vid in present:
+                V.setSpeed(vid, -1.0)
+                V.setSpeedMode(vid, 31)
+        self._overridden = now
+        return accel
 
     def _yielding(self, snap) -> BoolArray:
         """Controlled vehicles in a yield zone (:class:`~sumo_pcbf.sumo.roadrules.RoadRules`)."""
@@ -1067,9 +1248,12 @@ class PcbfController:
         yielding = self._yielding(snap)
         row_veh, row_c, row_d = self._rows(snap, pairs, geo, alpha, lc_open, partner_alpha, stop_m, yielding)
         result, a_nom, accel = self._filter(snap, pairs, pending, stop_m, row_veh, row_c, row_d, yielding)
+        if self.brake_events is not None:
+            accel = self._disturb(sim, snap, accel)
         if accel.size:
             self._actuate(sim, snap, accel, pending, lc_open, yielding)
         unsafe = self._audit(snap)
+        self._forward_invariance(snap, pairs, true_geo)
         self._remember(snap, pairs, alpha)
         return self._record(snap, pairs, true_geo, alpha, a_nom, accel, result, unsafe, yielding)
 
@@ -1117,6 +1301,9 @@ class PcbfController:
         reg, uid = self.registry, snap.uid
         a_nom = self._nominal(snap, pairs, pending, stop_m, yielding)
         a_lo, a_hi = reg.a_min[uid[ci]], reg.a_max[uid[ci]]
+        if self._braking_rows.size and self.braking_ego == "emergency":
+            a_lo = self._emergency_bounds(uid[ci], a_lo, row_veh, row_c, row_d)
+        self._a_lo_used = a_lo  # what the record reports as the vehicle's lower bound
         # Built directly: every array already has its shape and dtype (build() would check).
         result = self.filter.solve(FilterProblem(a_nom, a_lo, a_hi, row_veh, row_c, row_d))
         ri = self._row_pairs
@@ -1130,6 +1317,20 @@ class PcbfController:
         c["relaxed_steps"] += int(np.count_nonzero(result.status == _RELAXED))
         c["fallback_steps"] += int(np.count_nonzero(result.status == _FALLBACK))
         return result, a_nom, accel
+
+    def _emergency_bounds(self, uid_ci, a_lo, row_veh, row_c, row_d) -> FloatArray:
+        """The filter's lower bounds: the comfortable one, widened to the vehicle's emergencyDecel
+        where its braking-barrier rows cannot be met above it (counted as ``emergency_brakings``)."""
+        k = self._braking_rows
+        veh, c, d = row_veh[k], row_c[k], row_d[k]
+        ahead = c > C_EPS
+        hi = np.full(a_lo.size, np.inf)
+        np.minimum.at(hi, veh[ahead], d[ahead] / c[ahead])
+        need = hi < a_lo
+        if not need.any():
+            return a_lo
+        self.counters["emergency_brakings"] += int(np.count_nonzero(need))
+        return np.where(need, -self.registry.emergency_decel[uid_ci], a_lo)
 
     # -- audit -------------------------------------------------------------------------------
     def _audit(self, snap):
@@ -1195,7 +1396,7 @@ class PcbfController:
         status_all = np.full(n, -1, dtype=np.int8)
         if result is not None:
             a_nom_all[ci], a_cmd_all[ci], status_all[ci] = a_nom, accel, result.status
-            lo_all[ci], hi_all[ci] = reg.a_min[uid[ci]], reg.a_max[uid[ci]]
+            lo_all[ci], hi_all[ci] = self._a_lo_used, reg.a_max[uid[ci]]
         listening = self.on_step is not None
         if listening:
             safety = snap.designated[pairs.ego] & (pairs.kind != KIND_LANE_CHANGE)
@@ -1242,6 +1443,7 @@ class PcbfController:
             yielding,
             snap.designated,
             *unsafe,
+            left_safe_set=self._left_safe_set,
         )
         if listening:
             self.on_step(record)
@@ -1328,11 +1530,15 @@ class PcbfController:
         uj = prev.uid[j_rep]
         cfg = self.estimator.config
         r_true = r_rows - self.row_margin
+        band = r_rows**2 - r_true**2
+        behind = np.zeros(o_rep.size, dtype=bool)
+        if self.braking:
+            s, behind, band = self._braking_samples(prev, j_rep, k_rep, g, a_real)
         sat = unusable_samples(
             a_real,
             v_next,
             s.h,
-            r_rows**2 - r_true**2,
+            band,
             -reg.decel[uj],  # the vType's limits, whoever drives it
             reg.accel[uj],
             cfg.saturation_tol,
@@ -1341,6 +1547,7 @@ class PcbfController:
             gate_slope_se(obs.speed_noise_mps, self.gate_offsets, self.dt),
             obs.speed_noise_mps,
         )
+        sat |= behind  # (braking barrier) partners behind the target: the paper's rows, not fitted
         if obs.noisy:
             # The observer is the target's partner and its own row for the target bound: the
             # target's samples then follow the observer's own kappa to within O(a dt), which noise
@@ -1372,6 +1579,35 @@ class PcbfController:
                     true_alpha,
                 )
             )
+
+    def _braking_samples(self, prev, j_rep, k_rep, g: PairGeometry, a_real):
+        """Samples of targets that run the braking barrier (:func:`braking_style_samples`), with
+        the observer's own assumptions for the target: its ``R_safe`` and row margin, its
+        ``control.braking_ego``, the acceleration limit ``min(a_max, vType accel)``. Returns the
+        samples, which are against partners behind the target (not fitted: their rows are the
+        paper's) and the settle band [m]."""
+        reg, obs = self.registry, self.observation
+        uj, uk = prev.uid[j_rep], prev.uid[k_rep]
+        r_rows = g.r + ROW_MARGIN_M + prev.seen_margin[k_rep]
+        decel_j = reg.emergency_decel[uj] if self.braking_ego == "emergency" else reg.decel[uj]
+        samples = braking_style_samples(
+            g.x_i,
+            prev.velocity[j_rep],
+            prev.heading[j_rep],
+            a_real,
+            g.x_j,
+            prev.seen_velocity[k_rep],
+            r_rows,
+            decel_j,
+            reg.emergency_decel[uk],
+            np.minimum(self.a_max, reg.accel[uj]),
+            self.dt,
+            self.ballistic,
+            obs.position_noise_m,
+            obs.speed_noise_mps,
+        )
+        behind = np.einsum("pk,pk->p", g.x_j - g.x_i, prev.heading[j_rep]) <= 0
+        return samples, behind, r_rows - g.r
 
     def _release_departed(self) -> None:
         """Free the estimator's pairs of vehicles not seen since before the last step (they left

@@ -67,6 +67,8 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .braking import braking_rows, pair_inputs
+
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 BoolArray = NDArray[np.bool_]
@@ -77,6 +79,7 @@ __all__ = [
     "StyleEstimator",
     "StyleSamples",
     "UpdateReport",
+    "braking_style_samples",
     "style_samples",
     "unusable_samples",
 ]
@@ -155,6 +158,87 @@ def style_samples(
     var_h = 4.0 * sx2 * dist**2
     cov_yh = -4.0 * sx2 * np.einsum("...k,...k->...", dx, g)
     return StyleSamples(h, y, scale, var_y, var_h, cov_yh)
+
+
+def braking_style_samples(
+    x_j: ArrayLike,
+    v_j: ArrayLike,
+    heading_j: ArrayLike,
+    a_j: ArrayLike,
+    x_k: ArrayLike,
+    v_k: ArrayLike,
+    r: ArrayLike,
+    decel_j: ArrayLike,
+    decel_k: ArrayLike,
+    a_max_j: ArrayLike,
+    dt: float,
+    ballistic: bool,
+    position_noise_m: float = 0.0,
+    speed_noise_mps: float = 0.0,
+) -> StyleSamples:
+    """Regression samples ``(h_jk, y_jk)`` of a target ``j`` that runs the braking barrier
+    (:mod:`sumo_pcbf.braking`) against a partner ``k`` ahead of it: ``h`` [m] the barrier and
+
+        y = (h - chord(a_j)) / dt                                                       [m/s]
+
+    where ``chord`` is the left side of ``j``'s style row (the barrier after the step with ``k``
+    keeping its speed, as the row's chord over ``[-min(b_j, b_k), a_max_j]``): where that row binds,
+    ``chord(a_j) = h - dt kappa(h)`` and ``y = kappa(h)``; elsewhere ``y < kappa(h)``, as for the
+    paper's barrier. ``x``, ``v`` have shape ``(s, 2)``; ``a_j`` (s,) is ``j``'s acceleration over the
+    step [m/s^2]; ``decel_*`` the vehicles' hardest braking [m/s^2].
+
+    Noise (``j``'s alone, as in :func:`style_samples`): its position has independent errors of
+    ``position_noise_m`` per axis, its speed at the step and after it independent errors of
+    ``speed_noise_mps``. The moments are propagated to first order by central differences.
+    """
+    x_j = np.asarray(x_j, dtype=np.float64)
+    e_j = np.asarray(heading_j, dtype=np.float64)
+    speed = np.sqrt(
+        np.einsum("...k,...k->...", np.asarray(v_j, dtype=np.float64), np.asarray(v_j, dtype=np.float64))
+    )
+    after = speed + np.asarray(a_j, dtype=np.float64) * dt
+    b_k = np.asarray(decel_k, dtype=np.float64)
+    a_lo = -np.minimum(np.asarray(decel_j, dtype=np.float64), b_k)
+    a_hi = np.asarray(a_max_j, dtype=np.float64)
+
+    def sample(x, v, v_next):
+        p = pair_inputs(x, v[:, None] * e_j, x_k, v_k, r)
+        rows = braking_rows(
+            *p[:3], decel_j, b_k, *p[3:], np.zeros((x.shape[0], 1)), a_lo, a_hi, dt, ballistic
+        )
+        # With alpha = 0 the row's target is h itself: d = chord(a_lo) - m a_lo - h, so
+        # chord(a) = d + h - c a and y = (c a - d) / dt.
+        accel = (v_next - v) / dt
+        return rows.h, (rows.c * accel - rows.d) / dt, p
+
+    h, y, p = sample(x_j, speed, after)
+    terms = np.abs(p.gap) + p.speed_e * p.speed_e / (2.0 * -a_lo) + p.speed_o * p.speed_o / (2.0 * b_k)
+    scale = (terms + (p.speed_e + p.speed_o) * dt) / dt
+    if not (position_noise_m > 0 or speed_noise_mps > 0):
+        return StyleSamples(h, y, scale)
+    var_y = np.zeros_like(y)
+    var_h = np.zeros_like(h)
+    cov = np.zeros_like(h)
+    eps_x, eps_v = 1e-4, 1e-5
+    for axis in range(2):
+        step = np.zeros_like(x_j)
+        step[:, axis] = eps_x
+        hp, yp, _ = sample(x_j + step, speed, after)
+        hm, ym, _ = sample(x_j - step, speed, after)
+        gh, gy = (hp - hm) / (2 * eps_x), (yp - ym) / (2 * eps_x)
+        var_h += gh * gh * position_noise_m**2
+        var_y += gy * gy * position_noise_m**2
+        cov += gh * gy * position_noise_m**2
+    for which in range(2):
+        dv = eps_v if which == 0 else 0.0
+        dn = eps_v if which == 1 else 0.0
+        hp, yp, _ = sample(x_j, speed + dv, after + dn)
+        hm, ym, _ = sample(x_j, speed - dv, after - dn)
+        gh, gy = (hp - hm) / (2 * eps_v), (yp - ym) / (2 * eps_v)
+        var_h += gh * gh * speed_noise_mps**2
+        var_y += gy * gy * speed_noise_mps**2
+        cov += gh * gy * speed_noise_mps**2
+    return StyleSamples(h, y, scale, var_y, var_h, cov)
 
 
 NOISY_CONTRADICTIONS = 5

@@ -35,7 +35,7 @@ import pandas as pd
 from . import __version__
 from .cosim import PcbfController, StepRecord
 from .errors import SimulationError
-from .scenario import Scenario, load_scenario, scenario_to_dict
+from .scenario import BASELINE_MODELS, Scenario, load_scenario, scenario_to_dict
 from .sumo.sumocfg import read_sumocfg
 
 __all__ = ["SUMMARY_KEYS", "SUMMARY_NUMBERS", "RunResult", "run"]
@@ -93,6 +93,9 @@ SUMMARY_NUMBERS = (
     "estimator_accepted",
     "estimates_converged",
     "pairwise_row_steps",
+    "emergency_brakings",
+    "forward_invariance_rate",
+    "disturbance_events",
     "trips_after_warmup",
 )
 """Numeric figures of ``summary.json`` (what ``--require`` may name)."""
@@ -275,6 +278,52 @@ def _throughput(path: Path, warmup_s: float, end_s: float) -> float:
     return float(total * 3600.0 / span) if span > 0 else float("nan")
 
 
+FD_INTERVAL_S = 30.0  # [s] aggregation interval of the flow-density points
+
+
+def _flow_density(path: Path, warmup_s: float, end_s: float) -> list[list[float]]:
+    """Flow-density points of the counting loops after the warm-up, one per :data:`FD_INTERVAL_S`:
+    ``[flow [veh/h], density [veh/km], space-mean speed [m/s]]`` over all counted lanes.
+
+    Per lane, the space-mean speed is the harmonic mean of the passing vehicles' spot speeds
+    (SUMO's 1 s loop intervals: ``nVehContrib`` vehicles at mean ``speed``) and the lane's density
+    ``q / v_s`` (Edie's identity for a stationary interval); the edge's density is their sum.
+    """
+    bins: dict[tuple[int, str], list[float]] = {}
+    for attrs in _iter_xml(path, "interval"):
+        begin = float(attrs["begin"])
+        if begin < warmup_s - 1e-9 or begin >= end_s:
+            continue
+        n = float(attrs.get("nVehContrib", 0))
+        v = float(attrs.get("speed", -1))
+        acc = bins.setdefault((int((begin - warmup_s) // FD_INTERVAL_S), attrs.get("id", "")), [0.0, 0.0])
+        if n > 0 and v > 0:
+            acc[0] += n
+            acc[1] += n / v
+    points: dict[int, list[float]] = {}
+    for (k, _lane), (n, inv_speed) in sorted(bins.items()):
+        flow = n * 3600.0 / FD_INTERVAL_S
+        density = flow / (3.6 * n / inv_speed) if n > 0 else 0.0  # (veh/h) / (km/h)
+        point = points.setdefault(k, [0.0, 0.0, 0.0])
+        point[0] += flow
+        point[1] += density
+    out = []
+    for _k, (flow, density, _) in sorted(points.items()):
+        out.append([flow, density, flow / (3.6 * density) if density > 0 else float("nan")])
+    return [p for p in out if np.isfinite(p[2])]
+
+
+def _time_loss_by_flow(path: Path, warmup_s: float) -> dict[str, float]:
+    """Mean time loss [s] of the trips of each flow (SUMO names a flow's vehicles ``<flow>.<k>``)
+    that departed after the warm-up; the ramp's is the merge delay of the default on-ramp."""
+    losses: dict[str, list[float]] = {}
+    for attrs in _iter_xml(path, "tripinfo"):
+        vid = attrs.get("id", "")
+        if "." in vid and float(attrs["depart"]) >= warmup_s:
+            losses.setdefault(vid.rsplit(".", 1)[0], []).append(float(attrs["timeLoss"]))
+    return {flow: float(np.mean(v)) for flow, v in sorted(losses.items())}
+
+
 def _trip_means(path: Path, warmup_s: float) -> tuple[float, float, int, int]:
     """Mean travel time and time loss [s] of the trips that departed after the warm-up, their
     number, and the number of trips that arrived after the warm-up."""
@@ -303,12 +352,13 @@ class _Inputs:
     outputs: dict[str, Path]
     detector_output: Path | None
     ballistic: bool
+    baseline_types: frozenset[str] = frozenset()  # vType copies driven by SUMO's ACC / CACC
 
 
 def _sumo_inputs(scenario: Scenario, table, sumo_dir: Path) -> _Inputs:
     """Route files (the scenario's, or generated from its flows), counting loops on every
     ``network.count_edges`` edge, and the output files; whether SUMO runs the ballistic update."""
-    from .sumo.demand import write_detectors, write_routes
+    from .sumo.demand import write_baseline_types, write_detectors, write_routes
 
     network, demand = scenario.network, scenario.demand
     if demand.route_files or network.sumocfg is not None:
@@ -347,7 +397,12 @@ def _sumo_inputs(scenario: Scenario, table, sumo_dir: Path) -> _Inputs:
                 args[k + 1] if k + 1 < len(args) and not args[k + 1].startswith("-") else "true"
             )
     ballistic = str(options.get("step-method.ballistic", "false")).lower() in ("true", "1", "yes", "on", "x")
-    return _Inputs(route_files, additional, outputs, detector_output, ballistic)
+    baseline: frozenset[str] = frozenset()
+    if scenario.control.controller in BASELINE_MODELS:
+        types_file = sumo_dir / "baseline_types.add.xml"
+        baseline = frozenset(write_baseline_types(scenario, route_files + additional, types_file))
+        additional.append(types_file)
+    return _Inputs(route_files, additional, outputs, detector_output, ballistic, baseline)
 
 
 def _write_json(path: Path, data: dict[str, Any]) -> None:
@@ -456,7 +511,15 @@ def run(
     )
 
     session = SumoSession(command, use_traci=gui)
-    controller = PcbfController(scenario, table, geometry, seed, on_step=on_step, ballistic=inputs.ballistic)
+    controller = PcbfController(
+        scenario,
+        table,
+        geometry,
+        seed,
+        on_step=on_step,
+        ballistic=inputs.ballistic,
+        baseline_types=inputs.baseline_types,
+    )
     keep_traj = scenario.output.trajectories
     traj = _TrajectoryWriter(base / "trajectories.parquet" if out_dir is not None else None, keep_traj)
     estimates_out = _PartWriter(base / "estimates.parquet" if out_dir is not None else None)
@@ -543,6 +606,7 @@ def run(
         ran_s = sim_cfg.duration_s if steps_run == n_steps else steps_run * sim_cfg.step_length_s
         count_to = sim_cfg.begin_s + ran_s
         travel, loss, trips, arrivals = _trip_means(inputs.outputs["tripinfo"], count_from)
+        by_flow = _time_loss_by_flow(inputs.outputs["tripinfo"], count_from)
         summary: dict[str, Any] = {
             "status": status,
             "scenario": scenario.name,
@@ -584,6 +648,13 @@ def run(
             "estimator_accepted": c["estimator_accepted"],
             "estimates_converged": converged,
             "pairwise_row_steps": c["pairwise_row_steps"],
+            "barrier": scenario.control.barrier,
+            "emergency_brakings": c["emergency_brakings"],
+            "forward_invariance_rate": _json_number(
+                c["invariance_kept"] / c["invariance_pair_steps"] if c["invariance_pair_steps"] else None
+            ),
+            "invariance_pair_steps": c["invariance_pair_steps"],
+            "disturbance_events": c["disturbance_events"],
             "estimator_pairs_released": c["estimator_pairs_released"],
             "throughput_veh_per_h": _json_number(
                 _throughput(inputs.detector_output, count_from, count_to)
@@ -591,6 +662,12 @@ def run(
                 else _per_hour(arrivals, count_from, count_to)
             ),
             "throughput_counted_at": list(scenario.network.count_edges) or "arrivals",
+            "flow_density": (
+                _flow_density(inputs.detector_output, count_from, count_to)
+                if inputs.detector_output is not None
+                else []
+            ),
+            "time_loss_by_flow_s": by_flow,
             "mean_travel_time_s": _json_number(travel),
             "mean_time_loss_s": _json_number(loss),
             "trips_after_warmup": trips,

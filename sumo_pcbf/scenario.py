@@ -15,7 +15,8 @@ defaults, units and meaning)::
                        max_speed_mps, sigma, tau_s, speed_factor, speed_dev, car_follow_model,
                        color, extra
     [control]          controller, penetration, r_safe_m, a_min_mps2, a_max_mps2, horizon_m,
-                       backend, cbf_gamma, vehicle_styles, vtypes
+                       backend, cbf_gamma, vehicle_styles, vtypes, barrier, braking_ego,
+                       lane_changes
     [[control.styles]] name, alpha, probability (all required)
     [nominal]          desired_speed, gain_per_s, accel_mps2, decel_mps2, time_gap_s,
                        standstill_gap_m, gap_gain_per_s2, speed_gain_per_s
@@ -23,6 +24,7 @@ defaults, units and meaning)::
                        targets, noise_sigmas, converge_rel_se
     [observation]      position_noise_m, speed_noise_mps, latency_s, dropout, margin_sigmas,
                        smoothing_s (what controlled vehicles perceive of others; default exact)
+    [disturbance]      rate_per_vehicle_hour, decel_mps2, duration_s (a brake test; default none)
     [adaptive]         reference_gap_m, default, response, pairwise_row
     [output]           trajectories, trajectory_every, sumo_outputs
 
@@ -71,13 +73,16 @@ __all__ = [
     "ADAPTIVE_CONTROLLERS",
     "ARRIVALS",
     "BACKENDS",
+    "BASELINE_MODELS",
     "CONTROLLERS",
     "SCENARIO_SUMO_OPTIONS",
     "STYLE_CONTROLLERS",
+    "SUMO_CONTROLLERS",
     "SUMO_DEFAULT_VTYPES",
     "AdaptiveConfig",
     "ControlConfig",
     "DemandConfig",
+    "DisturbanceConfig",
     "EstimatorSettings",
     "FlowConfig",
     "NetworkConfig",
@@ -88,6 +93,7 @@ __all__ = [
     "StyleConfig",
     "VTypeConfig",
     "apply_overrides",
+    "baseline_type_id",
     "describe_scenario",
     "load_scenario",
     "parse_override",
@@ -95,7 +101,13 @@ __all__ = [
     "scenario_to_dict",
 ]
 
-CONTROLLERS: tuple[str, ...] = ("sumo", "cbf", "pcbf", "pcbf-adaptive")
+CONTROLLERS: tuple[str, ...] = ("sumo", "sumo-acc", "sumo-cacc", "cbf", "pcbf", "pcbf-adaptive")
+# Controllers that leave the vehicles to SUMO (no takeover): SUMO's own driver, ACC and CACC.
+SUMO_CONTROLLERS: tuple[str, ...] = ("sumo", "sumo-acc", "sumo-cacc")
+# Controller -> the SUMO car-following model that drives its automated share (no takeover).
+BASELINE_MODELS: dict[str, str] = {"sumo-acc": "ACC", "sumo-cacc": "CACC"}
+BARRIERS: tuple[str, ...] = ("distance", "braking")
+BRAKING_EGO: tuple[str, ...] = ("emergency", "comfortable")
 # Controllers that drive with P-CBF styles and therefore need [[control.styles]].
 STYLE_CONTROLLERS: tuple[str, ...] = ("pcbf", "pcbf-adaptive")
 ADAPTIVE_CONTROLLERS: tuple[str, ...] = ("pcbf-adaptive",)
@@ -272,9 +284,10 @@ class ControlConfig:
     """``[control]``: who is controlled and how.
 
     Attributes:
-        controller: ``"sumo"`` (SUMO's own driver model only), ``"cbf"`` (classic CBF filter
-            ``gamma * h``), ``"pcbf"`` (fixed P-CBF styles) or ``"pcbf-adaptive"`` (styles chosen
-            from online estimates of the neighbours' styles).
+        controller: ``"sumo"`` (SUMO's own driver model only), ``"sumo-acc"`` / ``"sumo-cacc"``
+            (the automated share driven by SUMO's ``ACC`` / ``CACC`` car-following models, no
+            takeover), ``"cbf"`` (classic CBF filter ``gamma * h``), ``"pcbf"`` (fixed P-CBF styles)
+            or ``"pcbf-adaptive"`` (styles chosen from online estimates of the neighbours' styles).
         penetration: Share of vehicles that are automated (controlled).
         r_safe_m: Safety radius ``R_safe`` of the barrier ``h = |dx|^2 - R_safe^2`` [m].
         a_min_mps2: Hardest braking the filter may command [m/s^2] (< 0).
@@ -287,6 +300,15 @@ class ControlConfig:
             whatever the penetration draw (scripted experiments such as the paper's).
         vtypes: The vType ids whose vehicles may be controlled; the penetration is the share
             drawn among those vehicles. Empty: every vType.
+        barrier: ``"distance"`` (the paper's ``h = d^2 - R_safe^2`` [m^2]) or ``"braking"`` (the
+            speed-aware barrier of :mod:`sumo_pcbf.braking` [m]).
+        braking_ego: With the braking barrier, how hard the ego may brake when the barrier needs
+            it: ``"emergency"`` (its vType's emergencyDecel) or ``"comfortable"`` (never more
+            than its usual limit, the stricter assumption).
+        lane_changes: Which lane changes SUMO's lane-change model may make for a controlled
+            vehicle: ``"route"`` (only those its route needs, through the plugin's gate) or
+            ``"all"`` (also cooperative, speed-gain and keep-right changes, as SUMO's drivers
+            make them, with SUMO's own gap checks).
     """
 
     controller: str
@@ -300,6 +322,9 @@ class ControlConfig:
     styles: tuple[StyleConfig, ...]
     vehicle_styles: dict[str, str] = field(default_factory=dict)
     vtypes: tuple[str, ...] = ()
+    barrier: str = "distance"
+    braking_ego: str = "emergency"
+    lane_changes: str = "route"
 
 
 @dataclass(frozen=True)
@@ -384,6 +409,31 @@ class AdaptiveConfig:
 
 
 @dataclass(frozen=True)
+class DisturbanceConfig:
+    """``[disturbance]``: a brake test, random hard-braking events of any vehicle.
+
+    Every vehicle not braking already starts an event in a step with probability
+    ``rate_per_vehicle_hour * dt / 3600`` (seeded from the run's seed). While it lasts the vehicle
+    brakes at ``decel_mps2`` (at most its vType's emergencyDecel) whatever its driver or controller
+    would do, down to a stop.
+
+    Attributes:
+        rate_per_vehicle_hour: Events per vehicle and hour of driving (0: none).
+        decel_mps2: Deceleration of an event [m/s^2], a positive number.
+        duration_s: How long an event lasts [s].
+    """
+
+    rate_per_vehicle_hour: float = 0.0
+    decel_mps2: float = 6.0
+    duration_s: float = 2.0
+
+    @property
+    def active(self) -> bool:
+        """Whether any event can happen."""
+        return self.rate_per_vehicle_hour > 0
+
+
+@dataclass(frozen=True)
 class OutputConfig:
     """``[output]``: what a run writes.
 
@@ -420,6 +470,7 @@ class Scenario:
     adaptive: AdaptiveConfig
     output: OutputConfig
     observation: ObservationModel = field(default_factory=ObservationModel)
+    disturbance: DisturbanceConfig = field(default_factory=DisturbanceConfig)
 
 
 # --- Schema -------------------------------------------------------------------------------------
@@ -857,6 +908,9 @@ _SCHEMA = _Table(
                 "styles": _ArrayOf(_STYLE),
                 "vehicle_styles": _MapOf(_Key(_string(nonempty=True)), what="vehicle"),
                 "vtypes": _Key(_name_list("vType id"), ()),
+                "barrier": _Key(_string(choices=BARRIERS), "distance"),
+                "braking_ego": _Key(_string(choices=BRAKING_EGO), "emergency"),
+                "lane_changes": _Key(_string(choices=("route", "all")), "route"),
             }
         ),
         "nominal": _Table(
@@ -884,6 +938,13 @@ _SCHEMA = _Table(
                 "targets": _Key(_string(choices=("partners", "all")), "partners"),
                 "noise_sigmas": _positive(3.0),
                 "converge_rel_se": _Key(_number(gt=0.0, lt=1.0), 0.02),
+            }
+        ),
+        "disturbance": _Table(
+            {
+                "rate_per_vehicle_hour": _Key(_number(ge=0.0), 0.0),
+                "decel_mps2": _positive(6.0),
+                "duration_s": _positive(2.0),
             }
         ),
         "observation": _Table(
@@ -1223,6 +1284,11 @@ def _style_names(styles: Sequence[StyleConfig]) -> list[str]:
     return [style.name for style in styles]
 
 
+def baseline_type_id(vtype: str, controller: str) -> str:
+    """The id of the copy of ``vtype`` that SUMO's ACC / CACC drives (``car`` -> ``car@cacc``)."""
+    return f"{vtype}@{controller.removeprefix('sumo-')}"
+
+
 def _build(raw: Mapping[str, Any], ctx: _Context) -> Scenario:
     v = _check_table(_SCHEMA, dict(raw), "", ctx)
 
@@ -1441,6 +1507,8 @@ def _build(raw: Mapping[str, Any], ctx: _Context) -> Scenario:
             f"{_fmt(simulation.step_length_s)}, got {_show(observation.latency_s)}",
         )
 
+    disturbance = DisturbanceConfig(**v["disturbance"])
+
     if v["name"] is not None:
         scenario_name = v["name"]
     else:
@@ -1458,6 +1526,7 @@ def _build(raw: Mapping[str, Any], ctx: _Context) -> Scenario:
         adaptive=adaptive,
         output=output,
         observation=observation,
+        disturbance=disturbance,
     )
 
 

@@ -225,3 +225,79 @@ def test_noisy_runs_are_reproducible():
     a = run(None, seed=7, **kw).summary["trajectory_sha256"]
     b = run(None, seed=7, **kw).summary["trajectory_sha256"]
     assert a == b
+
+
+BRAKE_TEST = [
+    "control.penetration=1.0",
+    "control.barrier=braking",
+    "nominal.time_gap_s=0.6",
+    "control.lane_changes=all",
+    "disturbance.rate_per_vehicle_hour=60",
+    "disturbance.decel_mps2=9",
+    "disturbance.duration_s=2",
+]
+
+
+def test_braking_barrier_brake_test_keeps_every_pair_in_the_set():
+    """The brake test on the default on-ramp at 0.6 s gaps: every vehicle (SUMO's drivers
+    included) brakes at 9 m/s^2 for 2 s about once a minute. Inside the loop: no controlled row
+    pair leaves the braking barrier's safe set in any step, the brute-force all-pairs check from
+    SUMO's positions finds no violation, and the realised accelerations are the commanded ones."""
+    checks = Checks()
+    left = []
+
+    def on_step(rec):
+        checks.on_step(rec)
+        left.append(rec.left_safe_set)
+        assert rec.left_safe_set == 0, rec.time_s
+
+    result = run(None, overrides=[*SHORT, *BRAKE_TEST], on_step=on_step, on_sim_step=checks.on_sim_step)
+    s = result.summary
+    assert s["disturbance_events"] > 20
+    assert s["collisions"] == 0 and s["safe_set_violations"] == 0
+    assert s["forward_invariance_rate"] == 1.0 and s["invariance_pair_steps"] > 10_000
+    assert checks.sumo.pair_checks > 1000 and checks.sumo.violations == 0
+    assert len(left) == round(90 / 0.1)
+
+
+def test_distance_barrier_at_short_gaps_fails_the_brake_test():
+    """The paper's barrier at the same 0.6 s gaps: the same brake test takes controlled pairs out of
+    its safe set (what the braking barrier is for)."""
+    result = run(None, overrides=[*SHORT, *BRAKE_TEST, "control.barrier=distance"])
+    s = result.summary
+    assert s["forward_invariance_rate"] < 1.0 or s["safe_set_violations"] > 0
+
+
+def test_brake_tests_are_reproducible():
+    kw = dict(overrides=["simulation.duration_s=40", "simulation.warmup_s=5", *BRAKE_TEST])
+    a = run(None, seed=3, **kw).summary
+    b = run(None, seed=3, **kw).summary
+    assert a["trajectory_sha256"] == b["trajectory_sha256"]
+    assert a["disturbance_events"] == b["disturbance_events"] > 0
+
+
+@pytest.mark.parametrize("controller, model", [("sumo-acc", "ACC"), ("sumo-cacc", "CACC")])
+def test_sumo_acc_and_cacc_drive_the_automated_share(tmp_path, controller, model):
+    """The automated share is handed to SUMO's own ACC / CACC model (a vType copy with its tau at
+    nominal.time_gap_s), nothing is taken over, and the rest keeps its vType."""
+    types: dict[str, str] = {}
+
+    def on_sim_step(sim, k):
+        for vid in sim.vehicle.getIDList():
+            types[vid] = sim.vehicle.getTypeID(vid)
+
+    result = run(
+        None,
+        out_dir=tmp_path,
+        overrides=[*SHORT, f"control.controller={controller}", "nominal.time_gap_s=0.8"],
+        on_sim_step=on_sim_step,
+    )
+    s = result.summary
+    assert s["cavs_inserted"] == 0 and s["designated_inserted"] > 5
+    suffix = "@" + controller.removeprefix("sumo-")
+    automated = [v for v, t in types.items() if t.endswith(suffix)]
+    assert len(automated) == s["designated_inserted"]
+    assert len(automated) < len(types)
+    written = (tmp_path / "sumo" / "baseline_types.add.xml").read_text()
+    assert f'id="car{suffix}"' in written and f'carFollowModel="{model}"' in written
+    assert 'tau="0.8"' in written

@@ -402,6 +402,15 @@ BAD_CASES = [
     ("trajectory_every = 1", "trajectory_every = 0", "output.trajectory_every", "must be >= 1, got 0"),
     ("trajectory_every = 1", "trajectory_every = 2.0", "output.trajectory_every", "expected an integer"),
     ('name = "onramp"', "name = 3", "name", "expected a string, got 3"),
+    ('barrier = "distance"', 'barrier = "speed"', "control.barrier", "'speed'"),
+    ('braking_ego = "emergency"', 'braking_ego = "hard"', "control.braking_ego", "'hard'"),
+    (
+        "rate_per_vehicle_hour = 0.0",
+        "rate_per_vehicle_hour = -1",
+        "disturbance.rate_per_vehicle_hour",
+        ">= 0",
+    ),
+    ("decel_mps2 = 6.0", "decel_mps2 = 0", "disturbance.decel_mps2", "> 0"),
 ]
 
 
@@ -486,10 +495,10 @@ def test_styles_are_required_for_the_pcbf_controllers_only(tmp_path: Path) -> No
     for controller in ("pcbf", "pcbf-adaptive"):
         error = _error(path, (f"control.controller={controller}", "control.styles=[]"))
         _assert_message(error, path, "control.styles", "at least one style")
-    for controller in ("sumo", "cbf"):
+    for controller in ("sumo", "sumo-acc", "sumo-cacc", "cbf"):
         scenario = load_scenario(path, [f"control.controller={controller}", "control.styles=[]"])
         assert scenario.control.controller == controller and scenario.control.styles == ()
-    assert set(CONTROLLERS) == {"sumo", "cbf", "pcbf", "pcbf-adaptive"}
+    assert set(CONTROLLERS) == {"sumo", "sumo-acc", "sumo-cacc", "cbf", "pcbf", "pcbf-adaptive"}
 
 
 def test_probabilities_not_summing_to_one_are_refused(tmp_path: Path) -> None:

@@ -27,7 +27,9 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ScenarioError
-from .sweep import PLAN_FILE, RESULTS_FILE, RUNS_DIR, SweepError, collect_results
+from .capacity_report import is_capacity_sweep, write_capacity_report
+from .plotting import pyplot as _pyplot
+from .sweep import PLAN_FILE, RESULTS_FILE, RUNS_DIR, collect_results
 
 __all__ = [
     "Layout",
@@ -38,11 +40,17 @@ __all__ = [
     "write_report",
 ]
 
-PLOT_HINT = 'pip install "sumo-pcbf[plot]"'
 BASELINE = "sumo"
 CONTROLLER_KEY = "control.controller"
 PENETRATION_KEY = "control.penetration"
-CONTROLLER_COLORS = {"sumo": "#6e6e6e", "cbf": "#e08214", "pcbf": "#2166ac", "pcbf-adaptive": "#1b9e3e"}
+CONTROLLER_COLORS = {
+    "sumo": "#6e6e6e",
+    "sumo-acc": "#8c510a",
+    "sumo-cacc": "#c51b7d",
+    "cbf": "#e08214",
+    "pcbf": "#2166ac",
+    "pcbf-adaptive": "#1b9e3e",
+}
 N_BEST = 3
 CAPTIONS = {
     "throughput.png": "Throughput against penetration (mean, error bar ± 1 sd, band min–max over the "
@@ -549,17 +557,6 @@ def _markdown(frame, points, layout: Layout, plots: Sequence[str]) -> str:
 
 
 # --- Plots ------------------------------------------------------------------------------------------------
-def _pyplot():
-    try:
-        import matplotlib
-    except ImportError:
-        raise SweepError(f"the report's plots need matplotlib, which is not installed: {PLOT_HINT}") from None
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 def _color(layout: Layout, hue: Any, k: int) -> str:
     palette = ["#2166ac", "#e08214", "#1b9e3e", "#b2182b", "#762a83", "#6e6e6e", "#8c510a", "#01665e"]
     if layout.hue == CONTROLLER_KEY and hue in CONTROLLER_COLORS:
@@ -723,6 +720,8 @@ def write_report(out_dir: str | os.PathLike[str], *, plots: bool = True) -> Path
     csv.to_csv(out / "points.csv", index=False, float_format="%.6g")
     report = out / "report.md"
     report.write_text(_markdown(frame, points, layout, written))
+    if is_capacity_sweep(frame):
+        write_capacity_report(frame, out, plots=plots)
     return report
 
 

@@ -859,7 +859,14 @@ def _rows(plan: Mapping[str, Any], records: Mapping[str, Mapping[str, Any]]):
         row["status"] = record["status"]
         row["error"] = record.get("error")
         for key, value in (record.get("summary") or {}).items():
-            if key not in _SUMMARY_SKIP and key not in row:
+            if key in _SUMMARY_SKIP or key in row:
+                continue
+            if isinstance(value, Mapping):  # per-flow figures: one column per flow
+                for name, figure in value.items():
+                    row[f"{key}:{name}"] = figure
+            elif isinstance(value, list) and value and isinstance(value[0], list):
+                row[key] = json.dumps(value)  # a table of points (flow-density), as JSON text
+            else:
                 row[key] = value
         worker = record.get("worker") or {}
         row["run_wall_s"] = worker.get("elapsed_s")

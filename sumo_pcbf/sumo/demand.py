@@ -12,7 +12,9 @@ from __future__ import annotations
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
-__all__ = ["write_detectors", "write_routes"]
+from ..scenario import BASELINE_MODELS, baseline_type_id
+
+__all__ = ["write_baseline_types", "write_detectors", "write_routes"]
 
 
 def _attrs(pairs: dict[str, object]) -> str:
@@ -85,3 +87,66 @@ def write_detectors(lane_ids: list[str], pos_m: float, output: Path, path: Path)
     lines.append("</additional>")
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
+
+
+# Attributes of one car-following model that another does not take (SUMO warns or refuses).
+_MODEL_ONLY = {"carFollowModel", "sigma", "sigmaStep", "tau", "id", "probability"}
+
+
+def _declared_vtypes(files: list[Path]) -> dict[str, dict[str, str]]:
+    """Every ``<vType>`` of the given SUMO XML files: id -> its attributes (the first one wins)."""
+    import xml.etree.ElementTree as ET
+
+    found: dict[str, dict[str, str]] = {}
+    for path in files:
+        try:
+            root = ET.parse(path).getroot()
+        except (ET.ParseError, OSError):
+            continue  # SUMO itself reports a broken input file
+        for node in root.iter("vType"):
+            vid = node.get("id")
+            if vid and vid not in found:
+                found[vid] = dict(node.attrib)
+    return found
+
+
+def write_baseline_types(scenario, files: list[Path], path: Path) -> set[str]:
+    """Write, for every vType of the demand, a copy driven by SUMO's ACC or CACC model (controller
+    ``sumo-acc`` / ``sumo-cacc``) to the additional file ``path``; returns the copies' ids.
+
+    The copy keeps the vehicle's size, limits, speed distribution and colour; its car-following
+    model is SUMO's ``ACC`` / ``CACC`` with SUMO's default gains, and its ``tau`` (the desired time
+    gap [s]) is ``nominal.time_gap_s``, the gap the P-CBF nominal keeps, so that a study compares
+    controllers at one time gap. SUMO's ``DEFAULT_VEHTYPE`` gets a copy too.
+    """
+    controller = scenario.control.controller
+    model = BASELINE_MODELS[controller]
+    types = _declared_vtypes(files)
+    for name, vt in scenario.demand.vtypes.items():
+        types.setdefault(
+            name,
+            {
+                "length": _num(vt.length_m),
+                "minGap": _num(vt.min_gap_m),
+                "accel": _num(vt.accel_mps2),
+                "decel": _num(vt.decel_mps2),
+                "emergencyDecel": _num(vt.emergency_decel_mps2),
+                "maxSpeed": _num(vt.max_speed_mps),
+                "speedFactor": _num(vt.speed_factor),
+                "speedDev": _num(vt.speed_dev),
+            },
+        )
+    types.setdefault("DEFAULT_VEHTYPE", {})
+    lines = ["<additional>"]
+    ids = set()
+    for vtype, attrs in types.items():
+        copy = {"id": baseline_type_id(vtype, controller)}
+        copy.update({k: v for k, v in attrs.items() if k not in _MODEL_ONLY})
+        copy["carFollowModel"] = model
+        copy["tau"] = _num(scenario.nominal.time_gap_s)
+        copy["color"] = "0,160,255"
+        lines.append(f"    <vType {_attrs(copy)}/>")
+        ids.add(copy["id"])
+    lines.append("</additional>")
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return ids

@@ -1,0 +1,234 @@
+"""A braking-aware barrier: the P-CBF on a gap that counts both vehicles' braking distances.
+
+The paper's barrier ``h = d^2 - R^2`` ignores speed: it holds a vehicle ``R`` away from its leader
+whatever the speeds, so a leader that brakes hard can take the pair out of the safe set faster than
+the follower can answer, and the nominal must keep long time gaps to stay clear of that. This module
+is the alternative ``control.barrier = "braking"``: free of SUMO, vectorised over pairs.
+
+Assumption pair
+---------------
+Ego ``e`` (the follower, the vehicle the row controls) and neighbour ``o`` (ahead of it):
+
+- the neighbour may brake at any rate up to ``b_o`` [m/s^2], its vType's ``emergencyDecel``, from
+  now on (not, as the paper assumes, keep its speed);
+- the ego can brake at ``b_e`` [m/s^2]: its own ``emergencyDecel`` (``control.braking_ego =
+  "emergency"``, the filter's lower bound widens to it only when the barrier requires it) or its
+  comfortable limit (``"comfortable"``, the stricter assumption: the ego never needs more than its
+  usual braking). The barrier uses ``min(b_e, b_o)``: braking harder than the leader can would let
+  the gap dip below its end value in mid-manoeuvre, which the stopping distances do not see.
+
+Barrier
+-------
+Along the line from the ego's centre to the neighbour's (unit vector ``u``, ``d = |x_o - x_e|``),
+with ``s = d - r`` [m] the distance beyond the pair's radius ``r``, speeds ``v`` [m/s] along each
+vehicle's heading and ``c = heading . u`` (how much of each vehicle's travel closes or opens the gap),
+
+    h = s - max(0, c_e D(v_e; b_e) - c_o D(v_o; b_o))                                      [m]
+
+where ``D(v; b)`` is the distance SUMO's update covers braking at ``b`` from ``v`` to a stop. ``h >= 0``
+says: the gap is at least ``r`` now, and stays at least ``r`` when both brake to a stop. On a straight
+lane (``c = 1``) and with ``b_e <= b_o`` the gap under joint braking is concave in time (the ego slows
+less quickly), so its least value is at the start (``s``) or at the end (``s - D_e + D_o``): ``h`` is
+that least value, and it is *unchanged* by one step of joint braking, which is what makes the set
+invariant below.
+
+SUMO's update, exactly (step ``dt`` [s], acceleration ``a`` over the step, ``v' = max(0, v + a dt)``)
+
+    Euler (default):   advance = v' dt,               D(v) = dt sum_{k>=1} max(0, v - k b dt)
+    ballistic:         advance = (v + v') dt / 2,     D(v) = v^2 / (2 b)
+                       (and v^2 / (2 |a|) when the vehicle stops within the step)
+
+The Euler ``D`` is a sum of hinges: piecewise linear and convex, with ``D(v) = advance + D(v')`` for
+one step at ``-b`` (the same recursion holds for the ballistic form), so the stopping distances of
+the update rule itself enter ``h``, not ``v^2 / 2b``.
+
+Two one-step conditions
+-----------------------
+The barrier is kept by a *safety* condition that holds for every neighbour action (the neighbour
+braking at ``b_o`` is the worst: ``h'`` grows with its speed and its travel), and the driving style
+lives in a P-CBF condition under the paper's model of the neighbour (it keeps its speed), with
+``kappa(h) = sum_p alpha_p h^(2p-1)`` (``alpha_1`` in 1/s):
+
+    safety:  h'_worst(a) >= 0                          (neighbour at -b_o)
+    style:   h'_keep(a)  >= target(h)                  (neighbour keeps its speed)
+             target = max(h - dt kappa(h), 0) for h >= 0,   min(h - dt kappa(h), 0) else
+
+``h >= 0`` now and the safety row give ``h >= 0`` after the step, exactly, whatever the neighbour
+does within its limits: the set is forward invariant. (Asking the P-CBF rate of the worst case
+instead would make every step the ego does not brake cost ``v dt`` of barrier against a leader that
+might brake: it would keep ``h >= v / alpha_1``, 60 m at 12 m/s for ``alpha_1 = 0.2``.) The safety row
+is a one-step response time: the ego may keep its command for one step and still stop behind a
+leader that brakes at ``b_o`` from now on.
+
+Both ``h'(a)`` are concave in ``a`` (the ego's advance and stopping distance are convex in ``a``), so the
+chord over ``[a_lo, a_hi]`` is below them there: each condition becomes the row
+
+    (-m) a <= h'(a_lo) - m a_lo - target,      m = (h'(a_hi) - h'(a_lo)) / (a_hi - a_lo) < 0
+
+linear in ``a``, met by braking (``c = -m > 0``), conservative within the box and exact at its
+ends. With ``a_lo = -b_e`` both rows are feasible whenever ``h >= 0`` (joint braking leaves ``h``
+unchanged, and a neighbour that keeps its speed only adds room). Units of ``alpha_p``:
+``1/s * m^(2 - 2p)``.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .pcbf import kappa
+
+FloatArray = NDArray[np.float64]
+
+__all__ = [
+    "BrakingRows",
+    "PairInputs",
+    "braking_barrier",
+    "braking_rows",
+    "next_barrier",
+    "pair_inputs",
+    "rate_target",
+    "step_advance",
+    "stopping_distance",
+]
+
+
+def stopping_distance(speed: ArrayLike, decel: ArrayLike, dt: float, ballistic: bool) -> FloatArray:
+    """Distance [m] SUMO's update covers from ``speed`` [m/s] braking at ``decel`` [m/s^2] to a stop."""
+    v = np.maximum(np.asarray(speed, dtype=np.float64), 0.0)
+    b = np.asarray(decel, dtype=np.float64)
+    if ballistic:
+        return v * v / (2.0 * b)
+    n = np.floor(v / (b * dt))
+    return dt * (n * v - b * dt * n * (n + 1.0) / 2.0)
+
+
+def step_advance(speed: ArrayLike, accel: ArrayLike, dt: float, ballistic: bool) -> FloatArray:
+    """Distance [m] SUMO's update moves a vehicle in one step of ``accel`` [m/s^2] from ``speed``."""
+    v = np.maximum(np.asarray(speed, dtype=np.float64), 0.0)
+    a = np.asarray(accel, dtype=np.float64)
+    after = v + a * dt
+    if not ballistic:
+        return np.maximum(after, 0.0) * dt
+    with np.errstate(divide="ignore", invalid="ignore"):
+        within = np.where(a < 0, v * v / (2.0 * np.abs(a)), 0.0)  # stops inside the step
+    return np.where(after < 0, within, 0.5 * (v + after) * dt)
+
+
+def braking_barrier(gap, speed_e, speed_o, decel_e, decel_o, cos_e, cos_o, dt, ballistic) -> FloatArray:
+    """``h = s - max(0, c_e D(v_e; b_e) - c_o D(v_o; b_o))`` [m] (module docstring); ``gap`` is ``s``.
+
+    ``decel_e`` is used as given: pass ``min(b_e, b_o)`` (what :func:`braking_rows` does).
+    """
+    d_e = np.asarray(cos_e) * stopping_distance(speed_e, decel_e, dt, ballistic)
+    d_o = np.asarray(cos_o) * stopping_distance(speed_o, decel_o, dt, ballistic)
+    return np.asarray(gap, dtype=np.float64) - np.maximum(0.0, d_e - d_o)
+
+
+def next_barrier(
+    accel, gap, speed_e, speed_o, decel_e, decel_o, cos_e, cos_o, dt, ballistic, accel_o=None
+) -> FloatArray:
+    """``h'(a)`` [m]: the barrier after one step of ``accel`` by the ego while the neighbour
+    accelerates at ``accel_o`` (default ``-b_o``, its hardest braking)."""
+    speed_o = np.maximum(np.asarray(speed_o, dtype=np.float64), 0.0)
+    speed_e = np.maximum(np.asarray(speed_e, dtype=np.float64), 0.0)
+    decel_o = np.asarray(decel_o, dtype=np.float64)
+    a_o = -decel_o if accel_o is None else np.asarray(accel_o, dtype=np.float64)
+    adv_o = step_advance(speed_o, a_o, dt, ballistic)
+    adv_e = step_advance(speed_e, accel, dt, ballistic)
+    gap_next = np.asarray(gap, dtype=np.float64) + np.asarray(cos_o) * adv_o - np.asarray(cos_e) * adv_e
+    v_o = np.maximum(speed_o + a_o * dt, 0.0)
+    v_e = np.maximum(speed_e + np.asarray(accel, dtype=np.float64) * dt, 0.0)
+    return braking_barrier(gap_next, v_e, v_o, decel_e, decel_o, cos_e, cos_o, dt, ballistic)
+
+
+class PairInputs(NamedTuple):
+    """The 1-D quantities of pairs (ego ``e``, neighbour ``o`` ahead) the barrier is made of."""
+
+    gap: FloatArray  # [m] s = d - r
+    speed_e: FloatArray  # [m/s]
+    speed_o: FloatArray  # [m/s]
+    cos_e: FloatArray  # share of the ego's travel along the line of centres, in [0, 1]
+    cos_o: FloatArray  # the same for the neighbour (one moving towards the ego: 0, as standing)
+
+
+def pair_inputs(centre_e, velocity_e, centre_o, velocity_o, r) -> PairInputs:
+    """:class:`PairInputs` from 2-D centres [m], velocities [m/s] (shape ``(p, 2)``) and radii [m].
+
+    Projecting each vehicle's travel on the line of centres ``u`` is conservative for the
+    distance: ``|x_o' - x_e'| >= (x_o' - x_e') . u``.
+    """
+    dx = np.asarray(centre_o, dtype=np.float64) - np.asarray(centre_e, dtype=np.float64)
+    dist = np.sqrt(np.einsum("pk,pk->p", dx, dx))
+    unit = dx / np.maximum(dist, 1e-9)[:, None]
+    cosines, speeds = [], []
+    for velocity in (velocity_e, velocity_o):
+        v = np.asarray(velocity, dtype=np.float64)
+        speed = np.sqrt(np.einsum("pk,pk->p", v, v))
+        along = np.einsum("pk,pk->p", v, unit)
+        cosines.append(np.clip(np.where(speed > 0, along / np.maximum(speed, 1e-12), 1.0), 0.0, 1.0))
+        speeds.append(speed)
+    return PairInputs(dist - np.asarray(r, dtype=np.float64), speeds[0], speeds[1], cosines[0], cosines[1])
+
+
+def rate_target(h: ArrayLike, alpha: ArrayLike, dt: float) -> FloatArray:
+    """The least ``h'`` the one-step P-CBF condition admits [m]: ``h - dt kappa(h)``, kept on the
+    same side of 0 as ``h`` (a pair in the set stays in it; one outside is driven back, not past)."""
+    h = np.asarray(h, dtype=np.float64)
+    t = h - dt * kappa(alpha, h)
+    return np.where(h >= 0, np.maximum(t, 0.0), np.minimum(t, 0.0))
+
+
+class BrakingRows(NamedTuple):
+    """The two rows ``c a <= d`` of every pair (module docstring)."""
+
+    c: FloatArray  # [m per m/s^2] style row: the chord's slope, negated (> 0: met by braking)
+    d: FloatArray  # [m]
+    c_safe: FloatArray  # [m per m/s^2] safety row (neighbour at its hardest braking)
+    d_safe: FloatArray  # [m]
+    h: FloatArray  # [m] barrier now
+    target: FloatArray  # [m] least admitted barrier after the step (style row)
+
+
+def braking_rows(
+    gap,
+    speed_e,
+    speed_o,
+    decel_e,
+    decel_o,
+    cos_e,
+    cos_o,
+    alpha,
+    a_lo,
+    a_hi,
+    dt: float,
+    ballistic: bool,
+) -> BrakingRows:
+    """The style and safety rows of every pair (module docstring): chords of ``h'(a)`` over
+    ``[a_lo, a_hi]``.
+
+    ``decel_e`` is the ego's own braking assumption; the barrier uses ``min(decel_e, decel_o)``.
+    ``a_lo`` should be ``-min(decel_e, decel_o)`` for the row to be exact at full braking.
+    """
+    b_e = np.minimum(np.asarray(decel_e, dtype=np.float64), np.asarray(decel_o, dtype=np.float64))
+    args = (gap, speed_e, speed_o, b_e, decel_o, cos_e, cos_o, dt, ballistic)
+    h = braking_barrier(gap, speed_e, speed_o, b_e, decel_o, cos_e, cos_o, dt, ballistic)
+    a_lo = np.asarray(a_lo, dtype=np.float64)
+    a_hi = np.asarray(a_hi, dtype=np.float64)
+    width = a_hi - a_lo
+    target = rate_target(h, alpha, dt)
+    keep = np.zeros_like(h)
+    k_lo, k_hi = next_barrier(a_lo, *args, accel_o=keep), next_barrier(a_hi, *args, accel_o=keep)
+    slope = (k_hi - k_lo) / width
+    w_lo, w_hi = next_barrier(a_lo, *args), next_barrier(a_hi, *args)
+    slope_w = (w_hi - w_lo) / width
+    return BrakingRows(
+        c=-slope,
+        d=k_lo - slope * a_lo - target,
+        c_safe=-slope_w,
+        d_safe=w_lo - slope_w * a_lo,
+        h=h,
+        target=target,
+    )

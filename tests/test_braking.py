@@ -1,0 +1,247 @@
+"""The braking-aware barrier (:mod:`sumo_pcbf.braking`) against step-by-step simulations of SUMO's
+two update rules, written here from the rules, not from the module's formulas:
+
+- Euler (SUMO's default): ``v' = max(0, v + a dt)``, ``x += v' dt``;
+- ballistic: ``v' = v + a dt``, ``x += (v + v') dt / 2``; a vehicle whose ``v'`` would be negative
+  stops within the step, after ``v^2 / (2 |a|)``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from sumo_pcbf.braking import (
+    braking_barrier,
+    braking_rows,
+    next_barrier,
+    pair_inputs,
+    stopping_distance,
+)
+
+SPEED = st.floats(0.0, 45.0, allow_nan=False)
+DECEL = st.floats(2.0, 10.0, allow_nan=False)
+DT = st.sampled_from([0.05, 0.1, 0.2, 0.5])
+ALPHA = st.lists(st.floats(0.0, 3.0, allow_nan=False), min_size=1, max_size=3).filter(lambda a: a[0] > 0)
+
+
+def sumo_step(x: float, v: float, a: float, dt: float, ballistic: bool) -> tuple[float, float]:
+    """One step of SUMO's update from position ``x`` and speed ``v`` with acceleration ``a``."""
+    after = v + a * dt
+    if not ballistic:
+        after = max(0.0, after)
+        return x + after * dt, after
+    if after < 0:
+        return x + v * v / (2.0 * -a), 0.0
+    return x + 0.5 * (v + after) * dt, after
+
+
+def braking_distance(v: float, b: float, dt: float, ballistic: bool) -> float:
+    """Distance to a stop braking at ``b`` every step, by stepping the update rule."""
+    x = 0.0
+    for _ in range(100_000):
+        if v <= 0:
+            return x
+        x, v = sumo_step(x, v, -b, dt, ballistic)
+    raise AssertionError("did not stop")
+
+
+def bounds(rows) -> float:
+    """Largest acceleration both rows of one pair admit."""
+    out = np.inf
+    for c, d in ((rows.c, rows.d), (rows.c_safe, rows.d_safe)):
+        c, d = float(c), float(d)
+        out = min(out, d / c if c > 1e-12 else (np.inf if d >= 0 else -np.inf))
+    return out
+
+
+@settings(max_examples=300, deadline=None)
+@given(v=SPEED, b=DECEL, dt=DT, ballistic=st.booleans())
+def test_stopping_distance_is_the_update_rules_own(v, b, dt, ballistic):
+    """``D(v; b)`` is the distance the update rule covers braking at ``b``, to rounding."""
+    expected = braking_distance(v, b, dt, ballistic)
+    assert float(stopping_distance(v, b, dt, ballistic)) == pytest.approx(expected, rel=1e-9, abs=1e-9)
+
+
+@settings(max_examples=400, deadline=None)
+@given(
+    v_e=SPEED,
+    v_o=SPEED,
+    b_e=DECEL,
+    b_o=DECEL,
+    extra=st.floats(0.0, 30.0),
+    alpha=ALPHA,
+    dt=DT,
+    ballistic=st.booleans(),
+    choice=st.floats(0.0, 1.0),
+    a_o_share=st.floats(0.0, 1.0),
+)
+def test_one_step_condition_holds_exactly_on_sumos_update(
+    v_e, v_o, b_e, b_o, extra, alpha, dt, ballistic, choice, a_o_share
+):
+    """From any state in the safe set, both rows are feasible at the ego's full braking, and any
+    acceleration they admit keeps the pair in the set after one step of SUMO's update, whatever the
+    neighbour does between its emergency braking and +3 m/s^2 (the emergency braking included)."""
+    b = min(b_e, b_o)
+    gap = max(
+        0.0, float(stopping_distance(v_e, b, dt, ballistic) - stopping_distance(v_o, b_o, dt, ballistic))
+    )
+    gap += extra
+    h = float(braking_barrier(gap, v_e, v_o, b, b_o, 1.0, 1.0, dt, ballistic))
+    assert h >= -1e-12
+    a_max = 2.5
+    rows = braking_rows(gap, v_e, v_o, b_e, b_o, 1.0, 1.0, np.array(alpha), -b, a_max, dt, ballistic)
+    hi = bounds(rows)
+    assert hi >= -b - 1e-9, "the rows must admit the ego's full braking"
+    a_e = -b + choice * (min(hi, a_max) + b)
+    for a_o in (-b_o, -b_o + a_o_share * (b_o + 3.0)):
+        x_e, v_e2 = sumo_step(0.0, v_e, a_e, dt, ballistic)
+        x_o, v_o2 = sumo_step(gap, v_o, a_o, dt, ballistic)
+        h_next = float(braking_barrier(x_o - x_e, v_e2, v_o2, b, b_o, 1.0, 1.0, dt, ballistic))
+        assert h_next >= -1e-9 * max(1.0, gap)
+        assert x_o - x_e >= -1e-9 * max(1.0, gap), "the gap beyond the radius stays non-negative"
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    v_e=SPEED,
+    v_o=SPEED,
+    b_e=DECEL,
+    b_o=DECEL,
+    gap=st.floats(-5.0, 80.0),
+    dt=DT,
+    ballistic=st.booleans(),
+    t=st.floats(0.0, 1.0),
+)
+def test_rows_are_below_the_barrier_they_linearise(v_e, v_o, b_e, b_o, gap, dt, ballistic, t):
+    """The chord is below the next-step barrier over the box and equal to it at its ends (concave)."""
+    b = min(b_e, b_o)
+    a_lo, a_hi = -b, 2.5
+    rows = braking_rows(gap, v_e, v_o, b_e, b_o, 1.0, 1.0, np.array([0.0]), a_lo, a_hi, dt, ballistic)
+    a = a_lo + t * (a_hi - a_lo)
+    # The safety row reads chord(a) >= 0 with chord(a) = d - c a.
+    chord = float(rows.d_safe) - float(rows.c_safe) * a
+    exact = float(next_barrier(a, gap, v_e, v_o, b, b_o, 1.0, 1.0, dt, ballistic))
+    assert chord <= exact + 1e-9 * max(1.0, abs(exact))
+    for end in (a_lo, a_hi):
+        at_end = float(rows.d_safe) - float(rows.c_safe) * end
+        assert at_end == pytest.approx(
+            float(next_barrier(end, gap, v_e, v_o, b, b_o, 1.0, 1.0, dt, ballistic)), abs=1e-7
+        )
+
+
+@pytest.mark.parametrize("ballistic", [False, True])
+def test_long_brake_test_never_leaves_the_set(ballistic):
+    """A follower that always takes the largest admitted acceleration behind a leader that brakes
+    to a stop, accelerates and brakes again at random (emergency braking half the time): the pair
+    stays in the safe set for 20 000 steps, and the follower never needs more than its braking."""
+    rng = np.random.default_rng(7)
+    dt, b_e, b_o = 0.1, 9.0, 7.5
+    b = min(b_e, b_o)
+    x_e, v_e, x_o, v_o = 0.0, 30.0, 60.0, 30.0
+    worst, infeasible = np.inf, 0
+    for _ in range(20_000):
+        rows = braking_rows(x_o - x_e, v_e, v_o, b_e, b_o, 1.0, 1.0, np.array([0.5]), -b, 2.5, dt, ballistic)
+        hi = bounds(rows)
+        infeasible += hi < -b - 1e-9
+        a_e = max(-b, min(2.5, hi))
+        a_o = -b_o if rng.random() < 0.5 else rng.uniform(-b_o, 2.5)
+        x_e, v_e = sumo_step(x_e, v_e, a_e, dt, ballistic)
+        x_o, v_o = sumo_step(x_o, v_o, a_o, dt, ballistic)
+        v_o = min(v_o, 40.0)
+        worst = min(worst, float(braking_barrier(x_o - x_e, v_e, v_o, b, b_o, 1, 1, dt, ballistic)))
+    assert infeasible == 0
+    assert worst >= -1e-9
+
+
+def test_the_barrier_counts_the_difference_of_braking_distances():
+    """A fast follower behind a slow leader needs the difference of their braking distances on top
+    of the radius; a faster leader gives nothing back below the radius itself."""
+    dt = 0.1
+    slow = float(braking_barrier(10.0, 30.0, 10.0, 9.0, 9.0, 1, 1, dt, True))
+    assert slow == pytest.approx(10.0 - (30.0**2 - 10.0**2) / 18.0)
+    assert float(braking_barrier(10.0, 10.0, 30.0, 9.0, 9.0, 1, 1, dt, True)) == 10.0
+
+
+def test_pair_inputs_project_on_the_line_of_centres():
+    """Gap beyond the radius along the centres; a neighbour moving towards the ego counts as standing."""
+    p = pair_inputs(
+        np.array([[0.0, 0.0], [0.0, 0.0]]),
+        np.array([[20.0, 0.0], [20.0, 0.0]]),
+        np.array([[30.0, 0.0], [30.0, 40.0]]),
+        np.array([[15.0, 0.0], [-15.0, 0.0]]),
+        np.array([7.5, 7.5]),
+    )
+    np.testing.assert_allclose(p.gap, [22.5, 42.5])
+    np.testing.assert_allclose(p.cos_e, [1.0, 0.6])
+    np.testing.assert_allclose(p.cos_o, [1.0, 0.0])
+    np.testing.assert_allclose(p.speed_o, [15.0, 15.0])
+
+
+@settings(max_examples=100, deadline=None)
+@given(v=SPEED, b=DECEL, dt=DT, ballistic=st.booleans())
+def test_joint_braking_leaves_the_barrier_unchanged(v, b, dt, ballistic):
+    """Both vehicles braking at the barrier's deceleration: ``h`` after the step equals ``h`` now."""
+    assume(v > 0)
+    gap = 12.0
+    h0 = float(braking_barrier(gap, v, 0.8 * v, b, b, 1, 1, dt, ballistic))
+    x_e, v_e = sumo_step(0.0, v, -b, dt, ballistic)
+    x_o, v_o = sumo_step(gap, 0.8 * v, -b, dt, ballistic)
+    h1 = float(braking_barrier(x_o - x_e, v_e, v_o, b, b, 1, 1, dt, ballistic))
+    assert h1 == pytest.approx(h0, abs=1e-9)
+
+
+def braking_follow_trace(alpha, ballistic=False, steps=900, dt=0.1):
+    """Target j runs the braking barrier behind a leader k that slows down and speeds up in turns;
+    j cruises at +1.5 m/s^2 unless its rows say otherwise. Returns per-step 1-D states and j's
+    accelerations (exact, as SUMO realises them)."""
+    b_j, b_k, a_max = 9.0, 9.0, 2.5
+    x_j, v_j, x_k, v_k = 0.0, 30.0, 60.0, 25.0
+    out = []
+    for t in range(steps):
+        a_k = -3.0 if (t // 150) % 2 == 0 else 1.0
+        r = 7.5
+        rows = braking_rows(
+            x_k - x_j - r, v_j, v_k, b_j, b_k, 1.0, 1.0, np.asarray(alpha), -b_j, a_max, dt, ballistic
+        )
+        a_j = max(-b_j, min(1.5, bounds(rows)))
+        out.append((x_j, v_j, a_j, x_k, v_k))
+        x_j, v_j = sumo_step(x_j, v_j, a_j, dt, ballistic)
+        x_k, v_k = sumo_step(x_k, v_k, a_k, dt, ballistic)
+        v_k = min(max(v_k, 5.0), 30.0)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("alpha", [[0.3], [0.8, 1e-3], [0.1, 0.0, 1e-5]])
+def test_estimator_recovers_alpha_on_the_braking_barrier(alpha):
+    """The style estimator fits ``kappa`` from braking-barrier samples as it does on the paper's
+    barrier: exact samples of a target whose style row binds give its alpha to 1e-6."""
+    from sumo_pcbf.estimator import EstimatorConfig, StyleEstimator, braking_style_samples
+
+    dt = 0.1
+    trace = braking_follow_trace(alpha, dt=dt)
+    est = StyleEstimator(EstimatorConfig(q=3))
+    slot = est.slots([1], [0])
+    for x_j, v_j, a_j, x_k, v_k in trace:
+        s = braking_style_samples(
+            np.array([[x_j, 0.0]]),
+            np.array([[v_j, 0.0]]),
+            np.array([[1.0, 0.0]]),
+            np.array([a_j]),
+            np.array([[x_k, 0.0]]),
+            np.array([[v_k, 0.0]]),
+            np.array([7.5]),
+            np.array([9.0]),
+            np.array([9.0]),
+            np.array([2.5]),
+            dt,
+            False,
+        )
+        sat = est.saturated(np.array([a_j]), -9.0, 1.5)
+        est.update(slot, s.h, s.y, sat, s.scale)
+    assert est.converged(slot)[0]
+    want = np.zeros(3)
+    want[: len(alpha)] = alpha
+    np.testing.assert_allclose(est.alpha(slot)[0], want, rtol=1e-6, atol=1e-12)
