@@ -14,6 +14,10 @@ Each block, its source, and the command that writes the source:
 - ``paper-claims``: ``docs/paper/paper.json``, by ``sumo-pcbf paper --out docs/paper``;
 - ``study``: ``docs/study/points.csv``, by ``sumo-pcbf sweep scenarios/studies/onramp_throughput.toml
   --out DIR`` and ``sumo-pcbf report DIR`` (then copied into ``docs/study``);
+- ``capacity``: ``docs/capacity/capacity.csv``, by ``sumo-pcbf sweep scenarios/studies/capacity.toml
+  --out DIR`` and ``sumo-pcbf report DIR`` (then copied into ``docs/capacity``);
+- ``brake-test``: ``docs/brake_test/results.parquet``, by ``sumo-pcbf sweep
+  scenarios/studies/brake_test.toml --out DIR`` (then copied into ``docs/brake_test``);
 - ``bench-core``: ``docs/bench/core.json``, by ``benchmarks/bench_core.py --json docs/bench/core.json``;
 - ``bench-cosim``: ``docs/bench/cosim.json``, by ``benchmarks/bench_cosim.py --no-profile --json
   docs/bench/cosim.json``.
@@ -218,11 +222,70 @@ def bench_cosim() -> list[str]:
     return lines
 
 
+def capacity() -> list[str]:
+    """Capacity per controller variant against penetration, from the capacity study."""
+    import pandas as pd
+
+    table = pd.read_csv(DOCS / "capacity" / "capacity.csv")
+    pens = sorted(table["penetration"].unique())
+    base = table[table["label"] == "sumo"]["capacity_veh_per_h"].iloc[0]
+    lines = [
+        f"Capacity (veh/h: the largest mean downstream flow over the demand ladder; SUMO's drivers "
+        f"{base:.0f}), and collisions / safe-set violations over all runs at the highest penetration:",
+        "",
+        "| variant | "
+        + " | ".join(f"penetration {p:g}" for p in pens if p > 0)
+        + " | collisions, violations |",
+        "|---|" + "---|" * (len([p for p in pens if p > 0]) + 1),
+    ]
+    for label, group in table[table["label"] != "sumo"].groupby("label", sort=True):
+        cells = []
+        for p in pens:
+            if p == 0:
+                continue
+            row = group[group["penetration"] == p]
+            if not len(row):
+                cells.append("-")
+                continue
+            cap = row["capacity_veh_per_h"].iloc[0]
+            cells.append(f"{cap:.0f} ({_pct(100.0 * (cap / base - 1.0))})")
+        top = group[group["penetration"] == group["penetration"].max()].iloc[0]
+        lines.append(
+            f"| {label} | "
+            + " | ".join(cells)
+            + f" | {int(top['collisions'])}, {int(top['safe_set_violations'])} |"
+        )
+    return lines
+
+
+def brake_test() -> list[str]:
+    """Per barrier and time gap: collisions, violations and forward invariance in the brake test."""
+    import pandas as pd
+
+    runs = pd.read_parquet(DOCS / "brake_test" / "results.parquet")
+    runs = runs[runs["status"] == "ok"]
+    lines = [
+        "| barrier | time gap | runs | hard-braking events | collisions | safe-set violations | "
+        "forward invariance (worst run) | emergency brakings | infeasible steps |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for (barrier, gap), g in runs.groupby(["control.barrier", "nominal.time_gap_s"], sort=True):
+        lines.append(
+            f"| {barrier} | {gap:g} s | {len(g)} | {int(g['disturbance_events'].sum())} | "
+            f"{int(g['collisions'].sum())} | {int(g['safe_set_violations'].sum())} | "
+            f"{g['forward_invariance_rate'].min():.6f} | {int(g['emergency_brakings'].sum())} | "
+            f"{int(g['infeasible_steps'].sum())} |"
+        )
+    return lines
+
+
 GENERATORS = {
     "default-run": default_run,
     "real-networks": real_networks,
     "paper-claims": paper_claims,
     "study": study,
+    "capacity": capacity,
+    "brake-test": brake_test,
     "bench-core": bench_core,
     "bench-cosim": bench_cosim,
 }

@@ -61,14 +61,18 @@ is a one-step response time: the ego may keep its command for one step and still
 leader that brakes at ``b_o`` from now on.
 
 Both ``h'(a)`` are concave in ``a`` (the ego's advance and stopping distance are convex in ``a``), so the
-chord over ``[a_lo, a_hi]`` is below them there: each condition becomes the row
+chord over ``[a_0, a_hi]`` is below them there: each condition becomes the row
 
-    (-m) a <= h'(a_lo) - m a_lo - target,      m = (h'(a_hi) - h'(a_lo)) / (a_hi - a_lo) < 0
+    (-m) a <= h'(a_0) - m a_0 - target,      m = (h'(a_hi) - h'(a_0)) / (a_hi - a_0) < 0
 
-linear in ``a``, met by braking (``c = -m > 0``), conservative within the box and exact at its
-ends. With ``a_lo = -b_e`` both rows are feasible whenever ``h >= 0`` (joint braking leaves ``h``
-unchanged, and a neighbour that keeps its speed only adds room). Units of ``alpha_p``:
-``1/s * m^(2 - 2p)``.
+linear in ``a``, met by braking (``c = -m > 0``), conservative within ``[a_0, a_hi]`` and exact at its
+ends, with ``a_0 = max(a_lo, -v_e / dt)``: below ``-v_e / dt`` the ego stops within the step, and
+``h'(a)`` no longer falls as it brakes harder (it is flat under Euler, and grows under the ballistic
+update), so a row whose bound is at least ``a_0`` holds for every admitted ``a``; where the chord's
+bound would fall below ``a_0`` under the ballistic update, the chord over ``[a_lo, a_0]`` is used
+instead (the vehicle must stop within the step, and how hard it brakes sets where). With ``a_lo = -b_e``
+both rows are feasible whenever ``h >= 0`` (joint braking leaves ``h`` unchanged, and a neighbour
+that keeps its speed only adds room). Units of ``alpha_p``: ``1/s * m^(2 - 2p)``.
 """
 
 from __future__ import annotations
@@ -207,7 +211,8 @@ def braking_rows(
     ballistic: bool,
 ) -> BrakingRows:
     """The style and safety rows of every pair (module docstring): chords of ``h'(a)`` over
-    ``[a_lo, a_hi]``.
+    ``[max(a_lo, -v_e/dt), a_hi]`` (over ``[a_lo, -v_e/dt]`` where the ego must stop within the
+    step and the update is ballistic).
 
     ``decel_e`` is the ego's own braking assumption; the barrier uses ``min(decel_e, decel_o)``.
     ``a_lo`` should be ``-min(decel_e, decel_o)`` for the row to be exact at full braking.
@@ -215,20 +220,33 @@ def braking_rows(
     b_e = np.minimum(np.asarray(decel_e, dtype=np.float64), np.asarray(decel_o, dtype=np.float64))
     args = (gap, speed_e, speed_o, b_e, decel_o, cos_e, cos_o, dt, ballistic)
     h = braking_barrier(gap, speed_e, speed_o, b_e, decel_o, cos_e, cos_o, dt, ballistic)
-    a_lo = np.asarray(a_lo, dtype=np.float64)
     a_hi = np.asarray(a_hi, dtype=np.float64)
-    width = a_hi - a_lo
+    # Below -v/dt the ego stops within the step whatever it commands (SUMO keeps v' >= 0): the
+    # chord is split there (from a standstill one chord over [-b, a_hi] would ask a standing
+    # vehicle to brake before it may start, a deadlock measured on I-24's on-ramp at 0.4 s steps).
+    a_lo = np.asarray(a_lo, dtype=np.float64)
+    a_0 = np.maximum(a_lo, -np.maximum(np.asarray(speed_e, dtype=np.float64), 0.0) / dt)
     target = rate_target(h, alpha, dt)
     keep = np.zeros_like(h)
-    k_lo, k_hi = next_barrier(a_lo, *args, accel_o=keep), next_barrier(a_hi, *args, accel_o=keep)
-    slope = (k_hi - k_lo) / width
-    w_lo, w_hi = next_barrier(a_lo, *args), next_barrier(a_hi, *args)
-    slope_w = (w_hi - w_lo) / width
-    return BrakingRows(
-        c=-slope,
-        d=k_lo - slope * a_lo - target,
-        c_safe=-slope_w,
-        d_safe=w_lo - slope_w * a_lo,
-        h=h,
-        target=target,
-    )
+    c, d = _chord_row(lambda a: next_barrier(a, *args, accel_o=keep), a_lo, a_0, a_hi, target)
+    c_safe, d_safe = _chord_row(lambda a: next_barrier(a, *args), a_lo, a_0, a_hi, np.zeros_like(h))
+    return BrakingRows(c=c, d=d, c_safe=c_safe, d_safe=d_safe, h=h, target=target)
+
+
+def _chord_row(next_h, a_lo, a_0, a_hi, target) -> tuple[FloatArray, FloatArray]:
+    """The row ``c a <= d`` of ``next_h(a) >= target`` from the chord of the concave, decreasing
+    ``next_h`` over ``[a_0, a_hi]``, or, where that chord's bound falls below ``a_0`` (the ego must
+    stop within the step), over ``[a_lo, a_0]``: either chord is below ``next_h`` on its interval,
+    and the bound lies in the interval of the chord used."""
+    h_lo, h_0, h_hi = next_h(a_lo), next_h(a_0), next_h(a_hi)
+    slope_right = (h_hi - h_0) / (a_hi - a_0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slope_left = np.where(a_0 > a_lo, (h_0 - h_lo) / (a_0 - a_lo), 0.0)
+    # The right chord where it admits a_0 (its bound is then at least a_0), or where the left one
+    # says nothing (no interval, or flat: under Euler braking below -v/dt changes nothing, and the
+    # right chord's bound, below a_0, makes the vehicle stop).
+    right = (h_0 >= target) | ~(slope_left < -1e-12)
+    slope = np.where(right, slope_right, slope_left)
+    anchor = np.where(right, h_0, h_lo)
+    at = np.where(right, a_0, a_lo)
+    return -slope, anchor - slope * at - target

@@ -116,15 +116,21 @@ def test_one_step_condition_holds_exactly_on_sumos_update(
     t=st.floats(0.0, 1.0),
 )
 def test_rows_are_below_the_barrier_they_linearise(v_e, v_o, b_e, b_o, gap, dt, ballistic, t):
-    """The chord is below the next-step barrier over the box and equal to it at its ends (concave)."""
+    """The chord is below the next-step barrier from ``max(-b, -v/dt)`` to ``a_max`` and equal to it
+    at both ends (concave); braking harder than ``-v/dt`` never lowers the next-step barrier."""
     b = min(b_e, b_o)
-    a_lo, a_hi = -b, 2.5
-    rows = braking_rows(gap, v_e, v_o, b_e, b_o, 1.0, 1.0, np.array([0.0]), a_lo, a_hi, dt, ballistic)
+    a_hi = 2.5
+    rows = braking_rows(gap, v_e, v_o, b_e, b_o, 1.0, 1.0, np.array([0.0]), -b, a_hi, dt, ballistic)
+    a_lo = max(-b, -v_e / dt)  # the chord starts where the ego would stop within the step
     a = a_lo + t * (a_hi - a_lo)
     # The safety row reads chord(a) >= 0 with chord(a) = d - c a.
     chord = float(rows.d_safe) - float(rows.c_safe) * a
     exact = float(next_barrier(a, gap, v_e, v_o, b, b_o, 1.0, 1.0, dt, ballistic))
     assert chord <= exact + 1e-9 * max(1.0, abs(exact))
+    harder = -b + t * (a_lo + b)
+    assert float(next_barrier(harder, gap, v_e, v_o, b, b_o, 1.0, 1.0, dt, ballistic)) >= float(
+        next_barrier(a_lo, gap, v_e, v_o, b, b_o, 1.0, 1.0, dt, ballistic)
+    ) - 1e-9 * max(1.0, abs(exact))
     for end in (a_lo, a_hi):
         at_end = float(rows.d_safe) - float(rows.c_safe) * end
         assert at_end == pytest.approx(
@@ -163,6 +169,14 @@ def test_the_barrier_counts_the_difference_of_braking_distances():
     slow = float(braking_barrier(10.0, 30.0, 10.0, 9.0, 9.0, 1, 1, dt, True))
     assert slow == pytest.approx(10.0 - (30.0**2 - 10.0**2) / 18.0)
     assert float(braking_barrier(10.0, 10.0, 30.0, 9.0, 9.0, 1, 1, dt, True)) == 10.0
+
+
+@pytest.mark.parametrize("ballistic", [False, True])
+def test_a_standing_vehicle_may_start_behind_a_standing_leader(ballistic):
+    """From a standstill 2.4 m beyond the radius behind a standing leader (a queue at 0.4 s steps),
+    both rows admit a positive acceleration: the queue can start moving."""
+    rows = braking_rows(2.44, 0.0, 0.0, 9.0, 9.0, 1.0, 1.0, np.array([0.2]), -9.0, 2.5, 0.4, ballistic)
+    assert bounds(rows) > 0.5
 
 
 def test_pair_inputs_project_on_the_line_of_centres():

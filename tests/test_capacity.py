@@ -1,0 +1,107 @@
+"""The capacity study's plan and its report (sentences and tables computed from the data)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from sumo_pcbf.experiments.capacity_report import (
+    capacity_table,
+    is_capacity_sweep,
+    variant_label,
+    write_capacity_report,
+)
+from sumo_pcbf.experiments.sweep import load_sweep
+
+REPO = Path(__file__).resolve().parents[1]
+STUDIES = REPO / "scenarios" / "studies"
+
+
+def test_the_shipped_capacity_study_plans_what_its_header_says():
+    sweep = load_sweep(STUDIES / "capacity.toml")
+    assert len(sweep.entries) == 336 and len(sweep.runs) == 324
+    controllers = {e.params["control.controller"] for e in sweep.entries}
+    assert controllers == {"sumo", "sumo-acc", "sumo-cacc", "pcbf", "pcbf-adaptive"}
+
+
+def test_the_shipped_brake_test_plans_both_barriers():
+    sweep = load_sweep(STUDIES / "brake_test.toml")
+    assert len(sweep.runs) == 12
+    assert {e.params["control.barrier"] for e in sweep.entries} == {"distance", "braking"}
+
+
+def _frame(subject_flow: float, collisions: int = 0) -> pd.DataFrame:
+    """Results of a small capacity sweep: the baseline, CACC and two P-CBF variants, two demand
+    levels, two seeds; the braking variant carries ``subject_flow`` at the higher demand."""
+    rows = []
+    variants = [
+        ("sumo", None, None, 5000.0),
+        ("sumo-cacc", None, 0.6, 4500.0),
+        ("pcbf-adaptive", "braking", 0.6, subject_flow),
+        ("pcbf-adaptive", "distance", 0.6, 4200.0),
+    ]
+    k = 0
+    for controller, barrier, gap, flow in variants:
+        for demand in (4000.0, 6000.0):
+            for seed in (1, 2):
+                k += 1
+                rows.append(
+                    {
+                        "run_id": f"r{k}" if controller != "sumo" else f"s{demand}{seed}",
+                        "status": "ok",
+                        "seed": seed,
+                        "demand_veh_per_h": demand,
+                        "control.controller": controller,
+                        "control.barrier": barrier,
+                        "nominal.time_gap_s": gap,
+                        "control.penetration": 1.0,
+                        "throughput_veh_per_h": (flow if demand == 6000.0 else 3900.0) + seed,
+                        "collisions": collisions
+                        if controller == "pcbf-adaptive" and barrier == "braking"
+                        else 0,
+                        "safe_set_violations": 0,
+                        "infeasible_steps": 0,
+                        "emergency_brakings": 3,
+                        "forward_invariance_rate": 1.0,
+                        "time_loss_by_flow_s:ramp": 12.0,
+                        "flow_density": "[[3000.0, 30.0, 27.7]]",
+                    }
+                )
+    frame = pd.DataFrame(rows)
+    frame.attrs["param_keys"] = [
+        "control.controller",
+        "control.barrier",
+        "nominal.time_gap_s",
+        "control.penetration",
+    ]
+    frame.attrs["sweep"] = "test"
+    return frame
+
+
+def test_capacity_is_the_largest_mean_flow_over_the_ladder():
+    table = capacity_table(_frame(5200.0))
+    row = table[table["label"] == variant_label(("pcbf-adaptive", "braking", 0.6, None))].iloc[0]
+    assert row["capacity_veh_per_h"] == pytest.approx(5201.5)
+    assert row["at_demand_veh_per_h"] == 6000.0
+    base = table[table["label"] == "sumo"].iloc[0]
+    assert base["penetration"] == 0.0 and base["capacity_veh_per_h"] == pytest.approx(5001.5)
+
+
+@pytest.mark.parametrize(
+    ("flow", "collisions", "fragments"),
+    [
+        (5200.0, 0, ["(above: +4.0 %)", "(safe)"]),
+        (4800.0, 0, ["(below: -4.0 %)", "(above)"]),
+        (5050.0, 2, ["(equal within 2 %", "8 collisions", "(NOT safe)"]),
+    ],
+)
+def test_the_verdict_follows_the_data(tmp_path, flow, collisions, fragments):
+    frame = _frame(flow, collisions)
+    assert is_capacity_sweep(frame)
+    text = write_capacity_report(frame, tmp_path, plots=False).read_text()
+    verdict = next(line for line in text.splitlines() if line.startswith("- **pcbf-adaptive, braking"))
+    for fragment in fragments:
+        assert fragment in verdict
+    assert (tmp_path / "capacity.csv").is_file()
