@@ -49,12 +49,13 @@ braking at ``b_o`` is the worst: ``h'`` grows with its speed and its travel), an
 lives in a P-CBF condition under the paper's model of the neighbour (it keeps its speed), with
 ``kappa(h) = sum_p alpha_p h^(2p-1)`` (``alpha_1`` in 1/s):
 
-    safety:  h'_worst(a) >= 0                          (neighbour at -b_o)
+    safety:  h'_worst(a) >= min(h, 0)                  (neighbour at -b_o)
     style:   h'_keep(a)  >= target(h)                  (neighbour keeps its speed)
              target = max(h - dt kappa(h), 0) for h >= 0,   min(h - dt kappa(h), 0) else
 
 ``h >= 0`` now and the safety row give ``h >= 0`` after the step, exactly, whatever the neighbour
-does within its limits: the set is forward invariant. (Asking the P-CBF rate of the worst case
+does within its limits: the set is forward invariant (a pair outside it, born unsafe, gets no
+worse, and the style row drives it back). (Asking the P-CBF rate of the worst case
 instead would make every step the ego does not brake cost ``v dt`` of barrier against a leader that
 might brake: it would keep ``h >= v / alpha_1``, 60 m at 12 m/s for ``alpha_1 = 0.2``.) The safety row
 is a one-step response time: the ego may keep its command for one step and still stop behind a
@@ -229,7 +230,10 @@ def braking_rows(
     target = rate_target(h, alpha, dt)
     keep = np.zeros_like(h)
     c, d = _chord_row(lambda a: next_barrier(a, *args, accel_o=keep), a_lo, a_0, a_hi, target)
-    c_safe, d_safe = _chord_row(lambda a: next_barrier(a, *args), a_lo, a_0, a_hi, np.zeros_like(h))
+    # In the set: stay in it against the worst case; outside (a pair born unsafe): get no worse
+    # (joint braking leaves h unchanged, so this too is feasible at full braking), while the
+    # style row drives h back up at the rate kappa.
+    c_safe, d_safe = _chord_row(lambda a: next_barrier(a, *args), a_lo, a_0, a_hi, np.minimum(h, 0.0))
     return BrakingRows(c=c, d=d, c_safe=c_safe, d_safe=d_safe, h=h, target=target)
 
 

@@ -736,18 +736,35 @@ class PcbfController:
         decel_o = reg.emergency_decel[uid[o_idx]]
         return p.gap, p.speed_e, p.speed_o, decel_e, decel_o, p.cos_e, p.cos_o
 
+    def _merge_along(self, snap, pairs: ConflictPairs, sel, centre_o, radius, inputs):
+        """Merge partners through their distance to the merge point: the pair as the two vehicles
+        will be on the merged line (a 1-D gap ``gap_m + (L_e - L_o) / 2 - r`` between the centres'
+        distances to the merge point, speeds along their lanes), in place of the line of centres.
+        ``centre_o`` is where the ego sees the other: its error along the other's heading moves
+        the other's distance to the merge point."""
+        merge = pairs.kind[sel] == KIND_MERGE
+        if not merge.any():
+            return inputs
+        gap, v_e, v_o, b_e, b_o, cos_e, cos_o = (np.array(x, dtype=np.float64, copy=True) for x in inputs)
+        k, m = sel[merge], merge.nonzero()[0]
+        e_idx, o_idx = pairs.ego[k], pairs.other[k]
+        seen_shift = np.einsum("pk,pk->p", centre_o[m] - snap.centre[o_idx], snap.heading[o_idx])
+        along = pairs.gap_m[k] + seen_shift + 0.5 * (snap.length[e_idx] - snap.length[o_idx])
+        gap[m] = along - radius[m]
+        cos_e[m], cos_o[m] = 1.0, 1.0
+        return gap, v_e, v_o, b_e, b_o, cos_e, cos_o
+
     def _braking_pair_rows(self, snap, pairs: ConflictPairs, geo: PairGeometry, alpha: FloatArray, sel):
         """Braking-barrier rows (:func:`sumo_pcbf.braking.braking_rows`) of the pairs ``sel``, with
-        the others where the ego perceives them and the radius grown by the perception margin."""
+        the others where the ego perceives them and the radius grown by the perception margin
+        (merge partners through their distance to the merge point, :meth:`_merge_along`)."""
         e_idx, o_idx = pairs.ego[sel], pairs.other[sel]
-        gap, v_e, v_o, b_e, b_o, cos_e, cos_o = self._braking_inputs(
-            snap,
-            e_idx,
-            o_idx,
-            geo.x_i[sel],
-            geo.x_j[sel],
-            self._seen_velocity[o_idx],
-            geo.r[sel] + ROW_MARGIN_M,
+        radius = geo.r[sel] + ROW_MARGIN_M
+        inputs = self._braking_inputs(
+            snap, e_idx, o_idx, geo.x_i[sel], geo.x_j[sel], self._seen_velocity[o_idx], radius
+        )
+        gap, v_e, v_o, b_e, b_o, cos_e, cos_o = self._merge_along(
+            snap, pairs, sel, geo.x_j[sel], radius, inputs
         )
         a_lo = -np.minimum(b_e, b_o)
         a_hi = self.registry.a_max[snap.uid[e_idx]]
@@ -755,15 +772,26 @@ class PcbfController:
             gap, v_e, v_o, b_e, b_o, cos_e, cos_o, alpha[e_idx], a_lo, a_hi, self.dt, self.ballistic
         )
 
+    def _braking_ahead(self, pairs: ConflictPairs, sel, c: FloatArray) -> BoolArray:
+        """Pairs ``sel`` whose other is ahead of the ego: closer to the merge point for merge
+        partners, ahead along the ego's heading (``c > 0`` of the paper's row) for the others."""
+        merge = pairs.kind[sel] == KIND_MERGE
+        return np.where(merge, pairs.gap_m[sel] > 0, c > 0)
+
     def _true_barrier(self, snap, pairs: ConflictPairs, true_geo: PairGeometry, sel) -> FloatArray:
         """The barrier in use of the pairs ``sel`` on SUMO's true states (for the invariance rate)."""
         if not self.braking:
             return true_geo.h[sel]
         e_idx, o_idx = pairs.ego[sel], pairs.other[sel]
-        gap, v_e, v_o, b_e, b_o, cos_e, cos_o = self._braking_inputs(
-            snap, e_idx, o_idx, true_geo.x_i[sel], true_geo.x_j[sel], snap.velocity[o_idx], true_geo.r[sel]
+        radius = true_geo.r[sel]
+        inputs = self._braking_inputs(
+            snap, e_idx, o_idx, true_geo.x_i[sel], true_geo.x_j[sel], snap.velocity[o_idx], radius
         )
-        ahead = np.einsum("pk,pk->p", true_geo.x_j[sel] - true_geo.x_i[sel], snap.heading[e_idx]) > 0
+        gap, v_e, v_o, b_e, b_o, cos_e, cos_o = self._merge_along(
+            snap, pairs, sel, true_geo.x_j[sel], radius, inputs
+        )
+        c = np.einsum("pk,pk->p", true_geo.x_j[sel] - true_geo.x_i[sel], snap.heading[e_idx])
+        ahead = self._braking_ahead(pairs, sel, c)
         h = braking_barrier(gap, v_e, v_o, np.minimum(b_e, b_o), b_o, cos_e, cos_o, self.dt, self.ballistic)
         # Pairs behind keep the paper's barrier (its sign is what the set is).
         return np.where(ahead, h, true_geo.h[sel])
@@ -861,7 +889,7 @@ class PcbfController:
                 # ego is the follower, responsible for the gap): its style row in place of the
                 # paper's, and its safety row after all others. Merge partners behind keep the
                 # paper's row (the one ahead may still speed up to stay clear of them).
-                ahead = c > 0
+                ahead = self._braking_ahead(pairs, ri, c)
                 if ahead.any():
                     brk = self._braking_pair_rows(snap, pairs, geo, alpha, ri[ahead])
                     c, d = c.copy(), d.copy()
@@ -1534,6 +1562,9 @@ class PcbfController:
         behind = np.zeros(o_rep.size, dtype=bool)
         if self.braking:
             s, behind, band = self._braking_samples(prev, j_rep, k_rep, g, a_real)
+            # Merge partners: the target's rows use their distance to the merge point, which
+            # these line-of-centres samples do not model.
+            behind |= g_pairs.kind[pk] == KIND_MERGE
         sat = unusable_samples(
             a_real,
             v_next,

@@ -123,8 +123,9 @@ def test_rows_are_below_the_barrier_they_linearise(v_e, v_o, b_e, b_o, gap, dt, 
     rows = braking_rows(gap, v_e, v_o, b_e, b_o, 1.0, 1.0, np.array([0.0]), -b, a_hi, dt, ballistic)
     a_lo = max(-b, -v_e / dt)  # the chord starts where the ego would stop within the step
     a = a_lo + t * (a_hi - a_lo)
-    # The safety row reads chord(a) >= 0 with chord(a) = d - c a.
-    chord = float(rows.d_safe) - float(rows.c_safe) * a
+    # The safety row reads chord(a) >= min(h, 0) with chord(a) = d + min(h, 0) - c a.
+    floor = min(float(rows.h), 0.0)
+    chord = float(rows.d_safe) + floor - float(rows.c_safe) * a
     exact = float(next_barrier(a, gap, v_e, v_o, b, b_o, 1.0, 1.0, dt, ballistic))
     assert chord <= exact + 1e-9 * max(1.0, abs(exact))
     harder = -b + t * (a_lo + b)
@@ -132,7 +133,7 @@ def test_rows_are_below_the_barrier_they_linearise(v_e, v_o, b_e, b_o, gap, dt, 
         next_barrier(a_lo, gap, v_e, v_o, b, b_o, 1.0, 1.0, dt, ballistic)
     ) - 1e-9 * max(1.0, abs(exact))
     for end in (a_lo, a_hi):
-        at_end = float(rows.d_safe) - float(rows.c_safe) * end
+        at_end = float(rows.d_safe) + floor - float(rows.c_safe) * end
         assert at_end == pytest.approx(
             float(next_barrier(end, gap, v_e, v_o, b, b_o, 1.0, 1.0, dt, ballistic)), abs=1e-7
         )

@@ -301,3 +301,19 @@ def test_sumo_acc_and_cacc_drive_the_automated_share(tmp_path, controller, model
     written = (tmp_path / "sumo" / "baseline_types.add.xml").read_text()
     assert f'id="car{suffix}"' in written and f'carFollowModel="{model}"' in written
     assert 'tau="0.8"' in written
+
+
+def test_braking_barrier_at_a_zipper_merge_keeps_merge_partners_apart():
+    """The single-lane zipper merge on the braking barrier at 0.6 s gaps, every vehicle controlled:
+    merge partners are held through their distance to the merge point; no collision, no
+    violation from SUMO's positions, and no controlled pair leaves the set."""
+    checks = Checks()
+    result = run(
+        "scenarios/merge_1lane.toml",
+        overrides=[*SHORT, "control.penetration=1.0", "control.barrier=braking", "nominal.time_gap_s=0.6"],
+        **checks.kwargs(),
+    )
+    s = result.summary
+    assert s["collisions"] == 0 and s["safe_set_violations"] == 0
+    assert s["forward_invariance_rate"] == 1.0
+    assert checks.sumo.pair_checks > 1000 and checks.sumo.violations == 0
