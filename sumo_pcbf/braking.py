@@ -23,9 +23,12 @@ Along the line from the ego's centre to the neighbour's (unit vector ``u``, ``d 
 with ``s = d - r`` [m] the distance beyond the pair's radius ``r``, speeds ``v`` [m/s] along each
 vehicle's heading and ``c = heading . u`` (how much of each vehicle's travel closes or opens the gap),
 
-    h = s - max(0, c_e D(v_e; b_e) - c_o D(v_o; b_o))                                      [m]
+    h = s - max(0, D(v_e; b_e) - c_o D(v_o; b_o))                                          [m]
 
-where ``D(v; b)`` is the distance SUMO's update covers braking at ``b`` from ``v`` to a stop. ``h >= 0``
+where ``D(v; b)`` is the distance SUMO's update covers braking at ``b`` from ``v`` to a stop; the
+ego's counts in full, the neighbour's by its share ``c_o`` along the line (both conservative; on a
+bend ``c_e`` grows towards 1 as the gap closes, so a projected ``D_e`` could fall faster than the
+rows predict), and ``c_e`` enters only the ego's advance in one step. ``h >= 0``
 says: the gap is at least ``r`` now, and stays at least ``r`` when both brake to a stop. On a straight
 lane (``c = 1``) and with ``b_e <= b_o`` the gap under joint braking is concave in time (the ego slows
 less quickly), so its least value is at the start (``s``) or at the end (``s - D_e + D_o``): ``h`` is
@@ -123,11 +126,16 @@ def step_advance(speed: ArrayLike, accel: ArrayLike, dt: float, ballistic: bool)
 
 
 def braking_barrier(gap, speed_e, speed_o, decel_e, decel_o, cos_e, cos_o, dt, ballistic) -> FloatArray:
-    """``h = s - max(0, c_e D(v_e; b_e) - c_o D(v_o; b_o))`` [m] (module docstring); ``gap`` is ``s``.
+    """``h = s - max(0, D(v_e; b_e) - c_o D(v_o; b_o))`` [m] (module docstring); ``gap`` is ``s``;
+    ``cos_e`` only enters the ego's advance (:func:`next_barrier`).
 
     ``decel_e`` is used as given: pass ``min(b_e, b_o)`` (what :func:`braking_rows` does).
     """
-    d_e = np.asarray(cos_e) * stopping_distance(speed_e, decel_e, dt, ballistic)
+    # The ego's stopping distance counts in full (its share along the line of centres grows as
+    # the gap closes on a bend, cos_e -> 1: projecting it would let h fall by more than the rows
+    # predict); the neighbour's only by its share along the line (never more than its room).
+    del cos_e
+    d_e = stopping_distance(speed_e, decel_e, dt, ballistic)
     d_o = np.asarray(cos_o) * stopping_distance(speed_o, decel_o, dt, ballistic)
     return np.asarray(gap, dtype=np.float64) - np.maximum(0.0, d_e - d_o)
 

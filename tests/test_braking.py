@@ -125,6 +125,9 @@ def test_rows_are_below_the_barrier_they_linearise(v_e, v_o, b_e, b_o, gap, dt, 
     a = a_lo + t * (a_hi - a_lo)
     # The safety row reads chord(a) >= min(h, 0) with chord(a) = d + min(h, 0) - c a.
     floor = min(float(rows.h), 0.0)
+    # (Where even stopping within the step leaves the pair below its floor, the row is the chord
+    # of the part below -v/dt instead: test_long_brake_test_never_leaves_the_set covers it.)
+    assume(float(next_barrier(a_lo, gap, v_e, v_o, b, b_o, 1.0, 1.0, dt, ballistic)) >= floor)
     chord = float(rows.d_safe) + floor - float(rows.c_safe) * a
     exact = float(next_barrier(a, gap, v_e, v_o, b, b_o, 1.0, 1.0, dt, ballistic))
     assert chord <= exact + 1e-9 * max(1.0, abs(exact))

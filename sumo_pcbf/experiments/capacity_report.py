@@ -240,14 +240,13 @@ def _plots(frame, table, out: Path) -> list[tuple[str, str]]:
     made = []
     fig, ax = plt.subplots(figsize=(8, 4.5))
     base, _ = _cap(table, BASELINE, 0.0)
-    for label in sorted(table["label"].unique()):
-        if label == BASELINE:
-            continue
+    labels = [label for label in sorted(table["label"].unique()) if label != BASELINE]
+    for k, label in enumerate(labels):
         sel = table[table["label"] == label].sort_values("penetration")
         xs = [0.0, *sel["penetration"].tolist()]
         ys = [base, *sel["capacity_veh_per_h"].tolist()]
         style = "-" if "braking" in label else ("--" if "distance" in label else ":")
-        ax.plot(xs, ys, style, marker="o", label=label)
+        ax.plot(xs, ys, style, marker="o", color=_colour(plt, k), label=label)
     ax.axhline(base, color="#6e6e6e", lw=1, label="sumo (SUMO's drivers)")
     ax.set_xlabel("penetration")
     ax.set_ylabel("capacity [veh/h]")
@@ -263,16 +262,16 @@ def _plots(frame, table, out: Path) -> list[tuple[str, str]]:
         top = table["penetration"].max()
         fig, ax = plt.subplots(figsize=(8, 4.5))
         ok = frame[frame["status"] == "ok"]
-        for label in sorted(table["label"].unique()):
-            variant = table.loc[table["label"] == label, "variant"].iloc[0]
-            runs = ok[[variant_label(_row_variant(r)) == label for _, r in ok.iterrows()]]
+        labels_of = np.array([variant_label(_row_variant(r)) for _, r in ok.iterrows()], dtype=object)
+        for k, label in enumerate([BASELINE, *labels]):
+            runs = ok[labels_of == label]
             if label != BASELINE:
                 runs = runs[np.isclose(runs[PENETRATION_KEY].astype(float), top)]
             pts = [p for text in runs["flow_density"].dropna() for p in json.loads(text or "[]")]
             if pts:
                 arr = np.asarray(pts)
-                ax.scatter(arr[:, 1], arr[:, 0], s=6, alpha=0.5, label=label)
-            del variant
+                colour = "#6e6e6e" if label == BASELINE else _colour(plt, k - 1)
+                ax.scatter(arr[:, 1], arr[:, 0], s=6, alpha=0.5, color=colour, label=label)
         ax.set_xlabel("density [veh/km, both lanes]")
         ax.set_ylabel("flow [veh/h]")
         ax.legend(fontsize=7, ncol=2, markerscale=2)
@@ -287,6 +286,11 @@ def _plots(frame, table, out: Path) -> list[tuple[str, str]]:
             )
         )
     return made
+
+
+def _colour(plt, k: int):
+    """The k-th of 20 distinct colours (matplotlib's default cycle repeats after 10)."""
+    return plt.get_cmap("tab20")(k % 20)
 
 
 def _row_variant(row) -> tuple:

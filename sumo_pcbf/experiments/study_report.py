@@ -461,6 +461,11 @@ def _markdown(frame, points, layout: Layout, plots: Sequence[str]) -> str:
             lambda r: f"{_f(r['collisions'])} / {_f(r['min_distance_m'], 1)} / {_pct(r['infeasible_share'])}",
         )
     lines += ["", "## Plots", ""]
+    if not plots:
+        lines += [
+            "None here: a capacity study's plots are in `capacity.md`; other sweeps without `--no-plots`.",
+            "",
+        ]
     for plot in plots:
         caption = CAPTIONS.get(plot, plot)
         lines += [f"![{caption}]({plot})", "", f"*{caption}.*", ""]
@@ -705,7 +710,10 @@ def write_report(out_dir: str | os.PathLike[str], *, plots: bool = True) -> Path
     layout = Layout(points)
     _add_baseline(points, layout)
     written: list[str] = []
-    if plots:
+    capacity = is_capacity_sweep(frame)
+    # A capacity study has one panel per controller variant and demand level: its plots are the
+    # capacity report's (capacity.md), not one per panel here.
+    if plots and not capacity:
         plt = _pyplot()
         for name, draw in (
             ("throughput.png", _plot_throughput),
@@ -720,7 +728,7 @@ def write_report(out_dir: str | os.PathLike[str], *, plots: bool = True) -> Path
     csv.to_csv(out / "points.csv", index=False, float_format="%.6g")
     report = out / "report.md"
     report.write_text(_markdown(frame, points, layout, written))
-    if is_capacity_sweep(frame):
+    if capacity:
         write_capacity_report(frame, out, plots=plots)
     return report
 
