@@ -134,6 +134,15 @@ around h = 0 by the discrete-time residual of the one-step prediction (seen: h d
 -2.6e-6 m^2, 0.2 um)."""
 
 
+BRAKING_MARGIN_M = 0.05
+"""[m] the margin the braking barrier's rows add to ``r``: its one-step prediction is exact along a
+straight line, but on a bend the vehicles' travel leaves the line of centres (measured in the brake
+test on the default on-ramp's ramp, both vehicles at their hardest braking at 10 m/s: the true
+barrier fell 3 mm and 16 mm below the predicted value in one step). The margin absorbs single
+steps of that; a pair that binds for many steps on a bend can still drift through it (the brake
+test's forward invariance on the braking barrier is 1 - 5e-6 in its worst run: not solved)."""
+
+
 def row_margin(a_min: float, dt: float, ballistic: bool) -> float:
     """The margin [m] the filter's rows add to ``r``: what a neighbour braking at ``|a_min|`` during
     the step takes off the distance the constant-velocity prediction of ``hdot`` expects
@@ -759,7 +768,7 @@ class PcbfController:
         the others where the ego perceives them and the radius grown by the perception margin
         (merge partners through their distance to the merge point, :meth:`_merge_along`)."""
         e_idx, o_idx = pairs.ego[sel], pairs.other[sel]
-        radius = geo.r[sel] + ROW_MARGIN_M
+        radius = geo.r[sel] + BRAKING_MARGIN_M
         inputs = self._braking_inputs(
             snap, e_idx, o_idx, geo.x_i[sel], geo.x_j[sel], self._seen_velocity[o_idx], radius
         )
@@ -1162,7 +1171,7 @@ class PcbfController:
                     g.x_i,
                     g.x_j,
                     snap.velocity[ego],
-                    g.r + ROW_MARGIN_M,
+                    g.r + BRAKING_MARGIN_M,
                     self._seen_velocity[fol],
                 )
                 b_lo = -np.minimum(inputs[3], inputs[4])
@@ -1619,7 +1628,7 @@ class PcbfController:
         paper's) and the settle band [m]."""
         reg, obs = self.registry, self.observation
         uj, uk = prev.uid[j_rep], prev.uid[k_rep]
-        r_rows = g.r + ROW_MARGIN_M + prev.seen_margin[k_rep]
+        r_rows = g.r + BRAKING_MARGIN_M + prev.seen_margin[k_rep]
         decel_j = reg.emergency_decel[uj] if self.braking_ego == "emergency" else reg.decel[uj]
         samples = braking_style_samples(
             g.x_i,
