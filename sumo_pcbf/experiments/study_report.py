@@ -52,6 +52,7 @@ CONTROLLER_COLORS = {
     "pcbf-adaptive": "#1b9e3e",
 }
 N_BEST = 3
+MAX_PANELS = 12  # a capacity sweep with more facet panels than this leaves its plots to capacity.md
 CAPTIONS = {
     "throughput.png": "Throughput against penetration (mean, error bar ± 1 sd, band min–max over the "
     "seeds; dashed: demand)",
@@ -711,9 +712,10 @@ def write_report(out_dir: str | os.PathLike[str], *, plots: bool = True) -> Path
     _add_baseline(points, layout)
     written: list[str] = []
     capacity = is_capacity_sweep(frame)
-    # A capacity study has one panel per controller variant and demand level: its plots are the
-    # capacity report's (capacity.md), not one per panel here.
-    if plots and not capacity:
+    # A capacity study has one panel per controller setting and demand level, too many to read:
+    # its plots are then the capacity report's (capacity.md).
+    crowded = capacity and len(layout.facet_values) > MAX_PANELS
+    if plots and not crowded:
         plt = _pyplot()
         for name, draw in (
             ("throughput.png", _plot_throughput),
