@@ -97,6 +97,7 @@ __all__ = [
     "braking_rows",
     "next_barrier",
     "pair_inputs",
+    "path_cosine",
     "rate_target",
     "step_advance",
     "stopping_distance",
@@ -186,6 +187,28 @@ def pair_inputs(centre_e, velocity_e, centre_o, velocity_o, r) -> PairInputs:
     return PairInputs(dist - np.asarray(r, dtype=np.float64), speeds[0], speeds[1], cosines[0], cosines[1])
 
 
+def path_cosine(cos_o, displacement, line, stop) -> FloatArray:
+    """The neighbour's share of its stopping distance along the line of centres, from its path.
+
+    ``displacement`` (p, 2) [m] is where its lane takes it while it stops (from here to the point
+    ``stop`` [m] further along the lane), ``line`` (p, 2) the line of centres from the ego to it:
+    ``min(cos_o, displacement . u / stop)``, clipped to ``[0, 1]``. The heading's cosine is the
+    share of the first metre only; a neighbour braking into a bend turns away from the line while
+    it stops. Its stopping point does not move while it brakes at ``b_o``, and the ego's (straight
+    on, counted in full) neither, so under joint full braking ``h = (x_stop,o - x_stop,e) . u -
+    D_e (1 - e_e . u) - r`` moves only with the turn of ``u`` (tested over random bends: by at most
+    a few mm per step, where the heading's cosine loses metres).
+    """
+    cos_o = np.asarray(cos_o, dtype=np.float64)
+    line = np.asarray(line, dtype=np.float64)
+    stop = np.asarray(stop, dtype=np.float64)
+    unit = line / np.maximum(np.sqrt(np.einsum("pk,pk->p", line, line)), 1e-9)[:, None]
+    along = np.einsum("pk,pk->p", np.asarray(displacement, dtype=np.float64), unit)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        share = np.where(stop > 1e-6, along / stop, cos_o)
+    return np.minimum(cos_o, np.clip(share, 0.0, 1.0))
+
+
 def rate_target(h: ArrayLike, alpha: ArrayLike, dt: float) -> FloatArray:
     """The least ``h'`` the one-step P-CBF condition admits [m]: ``h - dt kappa(h)``, kept on the
     same side of 0 as ``h`` (a pair in the set stays in it; one outside is driven back, not past)."""
@@ -218,6 +241,9 @@ def braking_rows(
     a_hi,
     dt: float,
     ballistic: bool,
+    *,
+    margin: float = 0.0,
+    recovery: float = 0.0,
 ) -> BrakingRows:
     """The style and safety rows of every pair (module docstring): chords of ``h'(a)`` over
     ``[max(a_lo, -v_e/dt), a_hi]`` (over ``[a_lo, -v_e/dt]`` where the ego must stop within the
@@ -225,6 +251,15 @@ def braking_rows(
 
     ``decel_e`` is the ego's own braking assumption; the barrier uses ``min(decel_e, decel_o)``.
     ``a_lo`` should be ``-min(decel_e, decel_o)`` for the row to be exact at full braking.
+
+    ``margin`` [m] is the part of ``gap`` the caller keeps in reserve for the prediction's error
+    (the radius grown by it), and ``recovery`` [m] what the safety row asks back per step inside that
+    reserve: a pair with ``-margin <= h < 0`` must end the step at ``min(h + recovery, 0)``, not
+    merely no worse. A pair in the reserve is still in the true safe set; asking only "no worse"
+    there let a prediction error of a few mm per step (on a bend) accumulate through the reserve
+    over many binding steps. With ``recovery`` above the per-step error the true barrier rises while
+    the pair is in the reserve, so it never leaves the true set. A pair deeper inside (born
+    unsafe) keeps "no worse".
     """
     b_e = np.minimum(np.asarray(decel_e, dtype=np.float64), np.asarray(decel_o, dtype=np.float64))
     args = (gap, speed_e, speed_o, b_e, decel_o, cos_e, cos_o, dt, ballistic)
@@ -241,7 +276,8 @@ def braking_rows(
     # In the set: stay in it against the worst case; outside (a pair born unsafe): get no worse
     # (joint braking leaves h unchanged, so this too is feasible at full braking), while the
     # style row drives h back up at the rate kappa.
-    c_safe, d_safe = _chord_row(lambda a: next_barrier(a, *args), a_lo, a_0, a_hi, np.minimum(h, 0.0))
+    safe_target = np.where(h >= -margin, np.minimum(h + recovery, 0.0), h)
+    c_safe, d_safe = _chord_row(lambda a: next_barrier(a, *args), a_lo, a_0, a_hi, safe_target)
     return BrakingRows(c=c, d=d, c_safe=c_safe, d_safe=d_safe, h=h, target=target)
 
 

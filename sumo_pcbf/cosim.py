@@ -63,7 +63,7 @@ from numpy.typing import NDArray
 
 from .adaptive import StyleTable, pairwise_rows
 from .audit import AuditInput, SafetyAudit, conflict_mask, near_pairs, pair_radius
-from .braking import braking_barrier, braking_rows, pair_inputs
+from .braking import braking_barrier, braking_rows, pair_inputs, path_cosine, stopping_distance
 from .disturbance import BrakeEvents
 from .estimator import (
     EstimatorConfig,
@@ -139,8 +139,13 @@ BRAKING_MARGIN_M = 0.05
 straight line, but on a bend the vehicles' travel leaves the line of centres (measured in the brake
 test on the default on-ramp's ramp, both vehicles at their hardest braking at 10 m/s: the true
 barrier fell 3 mm and 16 mm below the predicted value in one step). The margin absorbs single
-steps of that; a pair that binds for many steps on a bend can still drift through it (the brake
-test's forward invariance on the braking barrier is 1 - 5e-6 in its worst run: not solved)."""
+steps of that; inside it the safety row asks :data:`BRAKING_RECOVERY_S` worth of it back each step,
+so that errors of many binding steps do not add up (without that, the brake test's forward
+invariance was 1 - 5e-6 in its worst run)."""
+BRAKING_RECOVERY_S = 0.25
+"""[s] a pair inside the braking margin must win it back within this time: the safety row asks
+``BRAKING_MARGIN_M * min(1, dt / BRAKING_RECOVERY_S)`` per step (2 cm at 0.1 s steps, above the
+16 mm error measured; the error shrinks with dt^2, the recovery only with dt)."""
 
 
 def row_margin(a_min: float, dt: float, ballistic: bool) -> float:
@@ -743,7 +748,32 @@ class PcbfController:
         if self.braking_ego == "comfortable":
             decel_e = np.where(snap.controlled[e_idx], -reg.a_min[uid[e_idx]], decel_e)
         decel_o = reg.emergency_decel[uid[o_idx]]
-        return p.gap, p.speed_e, p.speed_o, decel_e, decel_o, p.cos_e, p.cos_o
+        cos_o = self._path_cosine(snap, o_idx, centre_o - centre_e, p, decel_o)
+        return p.gap, p.speed_e, p.speed_o, decel_e, decel_o, p.cos_e, cos_o
+
+    def _path_cosine(self, snap, o_idx, line, p, decel_o) -> FloatArray:
+        """The others' shares of their stopping distances along the lines of centres ``line``
+        (:func:`~sumo_pcbf.braking.path_cosine`), from the point ``D_o`` further along each one's
+        lane shape (straight on past the lane's end). With the heading's cosine, two vehicles
+        braking at 9 m/s^2 behind the ramp's junction in the brake test lost 35 cm of barrier to
+        the leader's turn in five steps, and the pair left the safe set."""
+        if self.geometry is None:
+            return p.cos_o
+        lane = snap.lane[o_idx]
+        # Lanes whose drawn shape is far shorter than the lane (a junction's 0.1 m internal lane
+        # with a one-point shape) say nothing of the path: the heading stands for it there.
+        on_lane = lane >= 0
+        on_lane[on_lane] = self.geometry.shape_scale[lane[on_lane]] > 0.5
+        if not on_lane.any():
+            return p.cos_o
+        k = on_lane.nonzero()[0]
+        o = o_idx[k]
+        stop = stopping_distance(p.speed_o[k], decel_o[k], self.dt, self.ballistic)
+        here, _ = self.geometry.locate(snap.lane[o], snap.lanepos[o])
+        there, _ = self.geometry.locate(snap.lane[o], snap.lanepos[o] + stop)
+        cos_o = p.cos_o.copy()
+        cos_o[k] = path_cosine(cos_o[k], there - here, line[k], stop)
+        return cos_o
 
     def _merge_along(self, snap, pairs: ConflictPairs, sel, centre_o, radius, inputs):
         """Merge partners through their distance to the merge point: the pair as the two vehicles
@@ -778,7 +808,20 @@ class PcbfController:
         a_lo = -np.minimum(b_e, b_o)
         a_hi = self.registry.a_max[snap.uid[e_idx]]
         return braking_rows(
-            gap, v_e, v_o, b_e, b_o, cos_e, cos_o, alpha[e_idx], a_lo, a_hi, self.dt, self.ballistic
+            gap,
+            v_e,
+            v_o,
+            b_e,
+            b_o,
+            cos_e,
+            cos_o,
+            alpha[e_idx],
+            a_lo,
+            a_hi,
+            self.dt,
+            self.ballistic,
+            margin=BRAKING_MARGIN_M,
+            recovery=BRAKING_MARGIN_M * min(1.0, self.dt / BRAKING_RECOVERY_S),
         )
 
     def _braking_ahead(self, pairs: ConflictPairs, sel, c: FloatArray) -> BoolArray:

@@ -8,6 +8,8 @@ two update rules, written here from the rules, not from the module's formulas:
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 from hypothesis import assume, given, settings
@@ -18,6 +20,7 @@ from sumo_pcbf.braking import (
     braking_rows,
     next_barrier,
     pair_inputs,
+    path_cosine,
     stopping_distance,
 )
 
@@ -263,3 +266,106 @@ def test_estimator_recovers_alpha_on_the_braking_barrier(alpha):
     want = np.zeros(3)
     want[: len(alpha)] = alpha
     np.testing.assert_allclose(est.alpha(slot)[0], want, rtol=1e-6, atol=1e-12)
+
+
+def _arc(s: float, radius: float, sign: float) -> tuple[np.ndarray, np.ndarray]:
+    """Point and heading ``s`` metres along a circular arc from the origin (heading +x)."""
+    th = sign * s / radius
+    point = np.array([radius * np.sin(s / radius), sign * radius * (1.0 - np.cos(s / radius))])
+    return point, np.array([np.cos(th), np.sin(th)])
+
+
+def _joint_braking_on_a_bend(radius, sign, v_e, v_o, gap, b, dt, ballistic, from_path) -> list[float]:
+    """``h`` over a stop of both vehicles at ``b``: the leader on an arc turning away, the ego
+    straight on behind it, each stepped by SUMO's update; the leader's share of its stopping
+    distance from its path (:func:`path_cosine`) or from its heading."""
+    r = 10.0
+    x_e, s_o = -(r + gap), 0.0
+    hs = []
+    for _ in range(400):
+        x_o, head_o = _arc(s_o, radius, sign)
+        centre_e = np.array([[x_e, 0.0]])
+        p = pair_inputs(centre_e, np.array([[v_e, 0.0]]), x_o[None], (v_o * head_o)[None], np.array([r]))
+        cos_o = p.cos_o
+        if from_path:
+            stop = stopping_distance(p.speed_o, b, dt, ballistic)
+            there, _ = _arc(s_o + float(stop[0]), radius, sign)
+            cos_o = path_cosine(cos_o, (there - x_o)[None], x_o[None] - centre_e, stop)
+        hs.append(float(braking_barrier(p.gap, p.speed_e, p.speed_o, b, b, p.cos_e, cos_o, dt, ballistic)[0]))
+        if v_e <= 0 and v_o <= 0:
+            break
+        x_e, v_e = sumo_step(x_e, v_e, -b, dt, ballistic)
+        s_o, v_o = sumo_step(s_o, v_o, -b, dt, ballistic)
+    return hs
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    radius=st.floats(15.0, 400.0),
+    sign=st.sampled_from([-1.0, 1.0]),
+    v_e=st.floats(0.5, 35.0),
+    share=st.floats(0.0, 1.0),
+    gap=st.floats(0.0, 40.0),
+    b=DECEL,
+    dt=DT,
+    ballistic=st.booleans(),
+)
+def test_joint_braking_into_a_bend_keeps_the_barrier(radius, sign, v_e, share, gap, b, dt, ballistic):
+    """A leader that brakes into a bend turns away from the line of centres while it stops: with
+    its share of the stopping distance taken from its path, ``h`` falls by at most 5 mm per step
+    while both vehicles brake at ``b`` (the line of centres still turns as they close; the rows'
+    5 cm margin, won back inside it, absorbs that). With the heading's cosine it falls by metres."""
+    hs = _joint_braking_on_a_bend(radius, sign, v_e, share * v_e, gap, b, dt, ballistic, from_path=True)
+    assume(hs[0] >= 0.0)
+    for before, after in itertools.pairwise(hs):
+        if before >= 0.0:
+            assert after >= before - 5e-3
+
+
+def test_the_heading_alone_loses_barrier_in_a_bend():
+    """The premise of :func:`path_cosine`: with the heading's cosine the same stop loses barrier."""
+    args = (20.0, 1.0, 20.0, 18.0, 8.0, 9.0, 0.1, False)  # a 20 m bend, from 20 and 18 m/s
+    heading = _joint_braking_on_a_bend(*args, from_path=False)
+    path = _joint_braking_on_a_bend(*args, from_path=True)
+    assert heading[0] >= 0 and path[0] >= 0
+    assert max(a - b for a, b in itertools.pairwise(heading) if a >= 0) > 0.1
+    assert max(a - b for a, b in itertools.pairwise(path) if a >= 0) <= 1e-9
+
+
+@settings(max_examples=200, deadline=None)
+@given(v_e=SPEED, v_o=SPEED, b=DECEL, dt=DT, ballistic=st.booleans(), depth=st.floats(0.0, 1.0))
+def test_a_pair_inside_the_margin_is_asked_to_win_it_back(v_e, v_o, b, dt, ballistic, depth):
+    """Inside the caller's margin (``-margin <= h < 0``) the safety row asks ``h' >= min(h + recovery,
+    0)``, deeper inside only "no worse"; wherever the row admits an acceleration, that acceleration
+    meets it on SUMO's update."""
+    margin, recovery = 0.05, 0.02
+    for h_goal, want in ((-depth * margin, None), (-margin - 1.0 - depth, "no worse")):
+        # Find the gap that gives this h now.
+        h0 = float(braking_barrier(0.0, v_e, v_o, b, b, 1.0, 1.0, dt, ballistic))
+        gap = h_goal - h0
+        rows = braking_rows(
+            gap,
+            v_e,
+            v_o,
+            b,
+            b,
+            1.0,
+            1.0,
+            np.array([0.2]),
+            -b,
+            2.5,
+            dt,
+            ballistic,
+            margin=margin,
+            recovery=recovery,
+        )
+        h = float(rows.h)
+        target = h if want else min(h + recovery, 0.0)
+        c, d = float(rows.c_safe), float(rows.d_safe)
+        if c <= 1e-12:
+            continue
+        bound = d / c
+        a0 = max(-b, -v_e / dt)
+        if bound < a0 - 1e-9 or bound > 2.5:
+            continue
+        assert float(next_barrier(bound, gap, v_e, v_o, b, b, 1.0, 1.0, dt, ballistic)) >= target - 1e-7

@@ -218,10 +218,12 @@ def experiment_prediction(
             }
     from ..scenario import load_scenario
 
-    est_cfg = load_scenario(scenario_path("prediction.toml")).estimator
+    scenario = load_scenario(scenario_path("prediction.toml"))
+    est_cfg = scenario.estimator
     return {
         "scenario": "prediction.toml",
         "yardstick": y,
+        "a_min_mps2": scenario.control.a_min_mps2,
         "estimator": {
             "q": est_cfg.q,
             "envelope_tol": est_cfg.envelope_tol,

@@ -164,8 +164,11 @@ def _setup_section(doc: dict[str, Any]) -> list[str]:
         "- **Geometry and dynamics.** Single-lane main road and 15° ramp meeting at the zipper merge "
         "point (300, 0); every car is 5 m long and cruises at 15 m/s (nominal: pure cruise, "
         "`keep_headway = false`, as in the paper). `R_safe = 10 m` between centres (5 m bumper gap), "
-        "accelerations in [-4.5, 2.5] m/s², conflict horizon 400 m (the whole approach, so every pair "
-        "exists from t = 0 and every start state satisfies its rows)."
+        f"accelerations in [{_f(doc.get('prediction', {}).get('a_min_mps2'), 'g')}, 2.5] m/s² in "
+        "experiment 1 (the target may brake as hard as its row asks, up to its emergencyDecel, so "
+        "that it follows its P-CBF from the step its row first binds) and [-4.5, 2.5] m/s² in the "
+        "others, conflict horizon 400 m (the whole approach, so every pair exists from t = 0 and "
+        "every start state satisfies its rows)."
     )
     add(
         "- **Styles.** `kappa(h) = alpha . [h, h^3, h^5]` with `h = d² - R²` in m². Weights are given on "

@@ -40,6 +40,7 @@ class _Recorder:
     def __init__(self, watch: Sequence[tuple[str, str, Sequence[Sequence[float]]]] = ()) -> None:
         self.rows: dict[str, list[tuple]] = {}
         self.watch = [(i, j, [np.asarray(a, dtype=np.float64) for a in alphas]) for i, j, alphas in watch]
+        self.watch_floats = [(i, j, [a.tolist() for a in alphas]) for i, j, alphas in self.watch]
         self.binding: dict[str, list[tuple[float, bool]]] = {f"{i}-{j}": [] for i, j, _ in self.watch}
         self.min_h_controlled = math.inf
         self.min_h_mixed = math.inf
@@ -103,35 +104,44 @@ class _Recorder:
             self._binding(rec, centre)
 
     def _binding(self, rec, centre: np.ndarray) -> None:
+        """Whether each watched pair's row binds this step, for any of its styles (plain floats:
+        a few pairs per step, where numpy's per-call cost would dominate the paper's runs)."""
         from .. import cosim
-        from ..pcbf import kappa
 
         # The controller's rows use a slightly larger radius than the safety figures (the paper's
         # scenarios run SUMO's default Euler update).
         a_min = self.a_min if math.isfinite(self.a_min) else -4.5
         margin = cosim.row_margin(a_min, self.dt, ballistic=False)
         index = {vid: k for k, vid in enumerate(rec.ids)}
-        for i, j, alphas in self.watch:
+        pair_of: dict[tuple[int, int], int] = {}
+        for p, key in enumerate(zip(rec.pair_ego.tolist(), rec.pair_other.tolist(), strict=True)):
+            pair_of.setdefault(key, p)  # the first row of the pair, as the filter's
+        centres, headings = centre.tolist(), rec.heading.tolist()
+        speeds, commands = rec.speed.tolist(), rec.a_command.tolist()
+        for i, j, alphas in self.watch_floats:
             key, bound = f"{i}-{j}", False
             ki, kj = index.get(i), index.get(j)
-            if ki is not None and kj is not None and rec.controlled[ki] and np.isfinite(rec.a_command[ki]):
-                sel = np.flatnonzero((rec.pair_ego == ki) & (rec.pair_other == kj))
-                if sel.size:
-                    p = sel[0]
-                    dx = centre[ki] - centre[kj]
-                    e = rec.heading[ki]
-                    dv = rec.speed[ki] * e - rec.speed[kj] * rec.heading[kj]
-                    dt = self.dt
-                    c = -2.0 * dt * float(dx @ e)
-                    hdot_free = 2.0 * float(dx @ dv)
-                    a = float(rec.a_command[ki])
-                    h_row = float(dx @ dx) - (float(rec.pair_r[p]) + margin) ** 2
-                    for alpha in alphas:
-                        d = hdot_free + float(kappa(alpha, h_row))
-                        scale = abs(d) + abs(c * a) + 1e-12
-                        if abs(c * a - d) <= 1e-9 * scale:
-                            bound = True
-                            break
+            p = pair_of.get((ki, kj))
+            if p is not None and rec.controlled[ki] and math.isfinite(commands[ki]):
+                (xi, yi), (xj, yj) = centres[ki], centres[kj]
+                (ex, ey), (fx, fy) = headings[ki], headings[kj]
+                dx, dy = xi - xj, yi - yj
+                dvx = speeds[ki] * ex - speeds[kj] * fx
+                dvy = speeds[ki] * ey - speeds[kj] * fy
+                c = -2.0 * self.dt * (dx * ex + dy * ey)
+                hdot_free = 2.0 * (dx * dvx + dy * dvy)
+                a = commands[ki]
+                h_row = dx * dx + dy * dy - (float(rec.pair_r[p]) + margin) ** 2
+                h2 = h_row * h_row
+                for alpha in alphas:
+                    acc = 0.0
+                    for w in reversed(alpha):  # Horner's rule in h^2, as pcbf.kappa
+                        acc = acc * h2 + w
+                    d = hdot_free + acc * h_row
+                    scale = abs(d) + abs(c * a) + 1e-12
+                    if abs(c * a - d) <= 1e-9 * scale:
+                        bound = True
+                        break
             self.binding[key].append((rec.time_s, bound))
 
     def arrays(self) -> dict[str, dict[str, np.ndarray]]:
