@@ -28,7 +28,9 @@ vehicle's heading and ``c = heading . u`` (how much of each vehicle's travel clo
 where ``D(v; b)`` is the distance SUMO's update covers braking at ``b`` from ``v`` to a stop; the
 ego's counts in full, the neighbour's by its share ``c_o`` along the line (both conservative; on a
 bend ``c_e`` grows towards 1 as the gap closes, so a projected ``D_e`` could fall faster than the
-rows predict), and ``c_e`` enters only the ego's advance in one step. ``h >= 0``
+rows predict), and ``c_e`` enters only the ego's advance in one step. The caller may take ``c_o``
+from the neighbour's path rather than its heading (:func:`path_cosine`: where its lane takes it
+while it stops), which keeps ``h`` under joint braking when the neighbour brakes into a bend. ``h >= 0``
 says: the gap is at least ``r`` now, and stays at least ``r`` when both brake to a stop. On a straight
 lane (``c = 1``) and with ``b_e <= b_o`` the gap under joint braking is concave in time (the ego slows
 less quickly), so its least value is at the start (``s``) or at the end (``s - D_e + D_o``): ``h`` is

@@ -669,9 +669,18 @@ class StyleEstimator:
         rel = np.full(gi.size, np.inf)
         if frozen.any():
             # A converged estimate is frozen (the paper's Algorithm 1 stops learning then);
-            # samples only monitor it: residual against the estimate, in tolerance units.
+            # samples only monitor it: residual against the estimate, in tolerance units. An exact
+            # sample's is standardised like a learning pair's (below) by what the fit knows at its
+            # h: far below the h it was fitted at the estimate extrapolates, and an exact binding
+            # sample then misses it by more than the tolerance (measured: 1.5e-9 at h = 43 m^2
+            # from a fit at 11000-13000 m^2), which is no contradiction (the estimate was lost and
+            # re-established from samples at one h). Noisy samples keep the plain residual.
             sf = gs[frozen]
-            rel[frozen] = (yn[frozen] - np.einsum("sq,sq->s", z[frozen], self._theta[sf])) / tn[frozen]
+            wz = z[frozen] / tn[frozen, None]
+            e = yn[frozen] / tn[frozen] - np.einsum("sq,sq->s", wz, self._theta[sf])
+            u = _solve_lower_transposed(self._R[sf], wz)
+            exact = gt[frozen] <= gy[frozen] * (1.0 + 1e-9)
+            rel[frozen] = np.where(exact, e / np.sqrt(1.0 + np.einsum("sq,sq->s", u, u)), e)
         if learning.any():
             # Standardised prediction error of the weighted row w = z / t against the pair's
             # fit: e / sqrt(1 + w^T S^-1 w). It is the rise in the fit's residual norm if the

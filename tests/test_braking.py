@@ -336,36 +336,29 @@ def test_the_heading_alone_loses_barrier_in_a_bend():
 @given(v_e=SPEED, v_o=SPEED, b=DECEL, dt=DT, ballistic=st.booleans(), depth=st.floats(0.0, 1.0))
 def test_a_pair_inside_the_margin_is_asked_to_win_it_back(v_e, v_o, b, dt, ballistic, depth):
     """Inside the caller's margin (``-margin <= h < 0``) the safety row asks ``h' >= min(h + recovery,
-    0)``, deeper inside only "no worse"; wherever the row admits an acceleration, that acceleration
-    meets it on SUMO's update."""
+    0)``, deeper inside only "no worse" (its row is the one without recovery), and in the set
+    ``h' >= 0``; wherever the row's bound is an admitted acceleration, it meets that on SUMO's
+    update."""
     margin, recovery = 0.05, 0.02
-    for h_goal, want in ((-depth * margin, None), (-margin - 1.0 - depth, "no worse")):
-        # Find the gap that gives this h now.
-        h0 = float(braking_barrier(0.0, v_e, v_o, b, b, 1.0, 1.0, dt, ballistic))
-        gap = h_goal - h0
-        rows = braking_rows(
-            gap,
-            v_e,
-            v_o,
-            b,
-            b,
-            1.0,
-            1.0,
-            np.array([0.2]),
-            -b,
-            2.5,
-            dt,
-            ballistic,
-            margin=margin,
-            recovery=recovery,
-        )
+    h0 = float(braking_barrier(0.0, v_e, v_o, b, b, 1.0, 1.0, dt, ballistic))
+    for h_goal, expected in (
+        (-depth * margin, lambda h: min(h + recovery, 0.0)),
+        (-margin - 0.01 - depth, lambda h: h),
+        (depth, lambda h: 0.0),
+    ):
+        gap = h_goal - h0  # the gap that gives this h now
+        args = (gap, v_e, v_o, b, b, 1.0, 1.0, np.array([0.2]), -b, 2.5, dt, ballistic)
+        rows = braking_rows(*args, margin=margin, recovery=recovery)
+        plain = braking_rows(*args)
         h = float(rows.h)
-        target = h if want else min(h + recovery, 0.0)
+        target = expected(h)
+        # The same chord, shifted by how much more the target asks than "no worse" / "stay in".
+        assert float(rows.c_safe) == pytest.approx(float(plain.c_safe), abs=1e-12)
+        assert float(plain.d_safe) - float(rows.d_safe) == pytest.approx(target - min(h, 0.0), abs=1e-9)
         c, d = float(rows.c_safe), float(rows.d_safe)
         if c <= 1e-12:
             continue
         bound = d / c
-        a0 = max(-b, -v_e / dt)
-        if bound < a0 - 1e-9 or bound > 2.5:
+        if not max(-b, -v_e / dt) - 1e-9 <= bound <= 2.5:
             continue
         assert float(next_barrier(bound, gap, v_e, v_o, b, b, 1.0, 1.0, dt, ballistic)) >= target - 1e-7

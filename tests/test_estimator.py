@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from sumo_pcbf.estimator import EstimatorConfig, StyleEstimator, style_samples
@@ -102,6 +102,10 @@ def test_recovers_alpha_exactly_within_ten_informative_samples(name):
     inactive_share=st.floats(0.0, 0.6),
     saturated_share=st.floats(0.0, 0.3),
 )
+# A q = 3 estimate converged at h of 11000-13000 m^2 predicted an exact binding sample at 43 m^2 to
+# 1.5e-9 only (it extrapolates there): it was taken as a contradiction, the estimate was dropped
+# and later re-established from samples all at one h, 80 % off.
+@example(q=3, seed=354150831, inactive_share=0.5911829114612307, saturated_share=0.10752925740026044)
 def test_exact_samples_with_inactive_and_saturated_mixed_in(q, seed, inactive_share, saturated_share):
     """Samples y = kappa(h) in runs, mixed with slack ones (y below) and saturated ones (y above)."""
     rng = np.random.default_rng(seed)
@@ -122,7 +126,7 @@ def test_exact_samples_with_inactive_and_saturated_mixed_in(q, seed, inactive_sh
         )
         kinds += [kind] * int(rng.integers(3, 15))
     informative_until_exact = None
-    n_active = 0
+    n_active, h_last = 0, np.inf
     for kind in kinds[:300]:
         d = max(6.0, d - rng.uniform(0.3, 1.5))  # approaching at 3-15 m/s, 0.1 s steps
         h = d * d - R_SAFE**2
@@ -133,7 +137,10 @@ def test_exact_samples_with_inactive_and_saturated_mixed_in(q, seed, inactive_sh
             "saturated": k * rng.uniform(1.1, 3.0),
         }[kind]
         est.update(slot, [h], [y], [kind == "saturated"])
-        n_active += kind == "active"
+        # Binding samples at distinct h (the gap stops closing at 6 m: at one h alone no estimator
+        # can split kappa between its terms).
+        n_active += kind == "active" and h < h_last
+        h_last = h
         if (
             informative_until_exact is None
             and est.established(slot)[0]

@@ -25,30 +25,34 @@ def _num(value: float) -> str:
     return repr(float(value))
 
 
+def _vtype_attrs(vt) -> dict[str, object]:
+    """A scenario vType's SUMO attributes (without its id), in the order ``write_routes`` writes."""
+    attrs: dict[str, object] = {
+        "length": _num(vt.length_m),
+        "minGap": _num(vt.min_gap_m),
+        "accel": _num(vt.accel_mps2),
+        "decel": _num(vt.decel_mps2),
+        "emergencyDecel": _num(vt.emergency_decel_mps2),
+        "maxSpeed": _num(vt.max_speed_mps),
+        "sigma": _num(vt.sigma),
+        "tau": _num(vt.tau_s),
+        "speedFactor": _num(vt.speed_factor),
+        "speedDev": _num(vt.speed_dev),
+        "carFollowModel": vt.car_follow_model,
+    }
+    if vt.color:
+        attrs["color"] = vt.color
+    attrs.update({str(k): v for k, v in vt.extra.items()})
+    return attrs
+
+
 def write_routes(scenario, path: Path) -> Path:
     """Write the scenario's vehicle types, routes and flows to ``path`` (a ``.rou.xml``)."""
     demand = scenario.demand
     end = scenario.simulation.duration_s
     lines = ["<routes>"]
     for name, vt in demand.vtypes.items():
-        attrs = {
-            "id": name,
-            "length": _num(vt.length_m),
-            "minGap": _num(vt.min_gap_m),
-            "accel": _num(vt.accel_mps2),
-            "decel": _num(vt.decel_mps2),
-            "emergencyDecel": _num(vt.emergency_decel_mps2),
-            "maxSpeed": _num(vt.max_speed_mps),
-            "sigma": _num(vt.sigma),
-            "tau": _num(vt.tau_s),
-            "speedFactor": _num(vt.speed_factor),
-            "speedDev": _num(vt.speed_dev),
-            "carFollowModel": vt.car_follow_model,
-        }
-        if vt.color:
-            attrs["color"] = vt.color
-        attrs.update({str(k): v for k, v in vt.extra.items()})
-        lines.append(f"    <vType {_attrs(attrs)}/>")
+        lines.append(f"    <vType {_attrs({'id': name, **_vtype_attrs(vt)})}/>")
     for flow in demand.flows:
         if flow.vehs_per_hour <= 0:
             continue
@@ -123,19 +127,8 @@ def write_baseline_types(scenario, files: list[Path], path: Path) -> set[str]:
     model = BASELINE_MODELS[controller]
     types = _declared_vtypes(files)
     for name, vt in scenario.demand.vtypes.items():
-        types.setdefault(
-            name,
-            {
-                "length": _num(vt.length_m),
-                "minGap": _num(vt.min_gap_m),
-                "accel": _num(vt.accel_mps2),
-                "decel": _num(vt.decel_mps2),
-                "emergencyDecel": _num(vt.emergency_decel_mps2),
-                "maxSpeed": _num(vt.max_speed_mps),
-                "speedFactor": _num(vt.speed_factor),
-                "speedDev": _num(vt.speed_dev),
-            },
-        )
+        # The copy's colour and car-following model are its own (below).
+        types.setdefault(name, {k: v for k, v in _vtype_attrs(vt).items() if k != "color"})
     types.setdefault("DEFAULT_VEHTYPE", {})
     lines = ["<additional>"]
     ids = set()
