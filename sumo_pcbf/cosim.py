@@ -140,8 +140,9 @@ straight line, but on a bend the vehicles' travel leaves the line of centres (me
 test on the default on-ramp's ramp, both vehicles at their hardest braking at 10 m/s: the true
 barrier fell 3 mm and 16 mm below the predicted value in one step). The margin absorbs single
 steps of that; inside it the safety row asks :data:`BRAKING_RECOVERY_S` worth of it back each step,
-so that errors of many binding steps do not add up (without that, the brake test's forward
-invariance was 1 - 5e-6 in its worst run)."""
+so that errors of many binding steps do not add up. (The brake test's one pair that left the set,
+forward invariance 1 - 5e-6 in its worst run, was a leader braking into the junction's bend: its
+share of the stopping distance now comes from its lane's path, :meth:`PcbfController._path_cosine`.)"""
 BRAKING_RECOVERY_S = 0.25
 """[s] a pair inside the braking margin must win it back within this time: the safety row asks
 ``BRAKING_MARGIN_M * min(1, dt / BRAKING_RECOVERY_S)`` per step (2 cm at 0.1 s steps, above the

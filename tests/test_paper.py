@@ -127,8 +127,13 @@ def test_prediction_meets_the_papers_thresholds(quick):
     assert p["rmse"]["mean"] <= P.PAPER["rmse_mean"]
     assert p["rmse"]["max"] <= P.PAPER["rmse_mean"]  # the worst trial too
     assert p["binding_steps"]["median"] <= P.PAPER["converge_steps"]
+    # The paper's own count: elapsed steps from the start of the interaction. The targets may
+    # brake as hard as their rows ask (prediction.toml), so no step of it is lost to saturation.
+    assert p["elapsed_steps"]["median"] <= P.PAPER["converge_steps"]
+    assert p["a_min_mps2"] == -9.0
     assert {t["kind"] for t in p["trials"]} == {"gamma*h", "h^3", "q=3"}
     for t in p["trials"]:
+        assert t["target_fallback_steps"] == 0
         assert t["final_converged"]
         assert t["steps_to_convergence"] >= t["binding_steps_to_convergence"] >= 5  # q + 1 first
 
