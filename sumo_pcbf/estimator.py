@@ -667,35 +667,28 @@ class StyleEstimator:
         z = _powers(gh / href, q)
         yn, tn = gy / href, gt / href
         rel = np.full(gi.size, np.inf)
-        if frozen.any():
-            # A converged estimate is frozen (the paper's Algorithm 1 stops learning then);
-            # samples only monitor it: residual against the estimate, in tolerance units. An exact
-            # sample's is standardised like a learning pair's (below) by what the fit knows at its
-            # h: far below the h it was fitted at the estimate extrapolates, and an exact binding
-            # sample then misses it by more than the tolerance (measured: 1.5e-9 at h = 43 m^2
-            # from a fit at 11000-13000 m^2), which is no contradiction (the estimate was lost and
-            # re-established from samples at one h). Noisy samples keep the plain residual.
-            sf = gs[frozen]
-            wz = z[frozen] / tn[frozen, None]
-            e = yn[frozen] / tn[frozen] - np.einsum("sq,sq->s", wz, self._theta[sf])
-            u = _solve_lower_transposed(self._R[sf], wz)
-            exact = gt[frozen] <= gy[frozen] * (1.0 + 1e-9)
-            rel[frozen] = np.where(exact, e / np.sqrt(1.0 + np.einsum("sq,sq->s", u, u)), e)
-        if learning.any():
+        if est.any():
             # Standardised prediction error of the weighted row w = z / t against the pair's
             # fit: e / sqrt(1 + w^T S^-1 w). It is the rise in the fit's residual norm if the
             # sample joined, so a binding sample passes even where the estimate extrapolates
-            # poorly (a direction the data have not pinned down yet), and any other fails.
-            se = gs[learning]
-            wz = z[learning] / tn[learning, None]
-            e = yn[learning] / tn[learning] - np.einsum("sq,sq->s", wz, self._theta[se])
+            # poorly (a direction the data have not pinned down yet), and any other fails. A
+            # converged estimate is frozen (the paper's Algorithm 1 stops learning then) and
+            # samples only monitor it, by the same measure: far below the h it was fitted at, an
+            # exact binding sample misses it by more than the tolerance (measured: 1.5e-9 at
+            # h = 43 m^2 from a fit at 11000-13000 m^2), which is no contradiction (the estimate
+            # was lost and re-established from samples at one h).
+            se = gs[est]
+            wz = z[est] / tn[est, None]
+            e = yn[est] / tn[est] - np.einsum("sq,sq->s", wz, self._theta[se])
             u = _solve_lower_transposed(self._R[se], wz)
-            rel[learning] = e / np.sqrt(1.0 + np.einsum("sq,sq->s", u, u))
-            # A noisy sample above the estimate itself contradicts it, however poorly the fit
-            # knows that h: the binding samples are the envelope, so a fit below one of them
-            # was made of rows that did not bind (the standardised error would let it in).
-            noisy = gt[learning] > gy[learning] * (1.0 + 1e-9)
-            rel[learning] = np.where(noisy & (e > cfg.envelope_tol), e, rel[learning])
+            std = e / np.sqrt(1.0 + np.einsum("sq,sq->s", u, u))
+            noisy = gt[est] > gy[est] * (1.0 + 1e-9)
+            # A noisy sample is judged by its plain residual where it lies above the estimate of
+            # a learning pair (the binding samples are the envelope, so a fit below one of them
+            # was made of rows that did not bind, however poorly the fit knows that h), and
+            # always against a frozen one.
+            plain = noisy & (frozen[est] | (e > cfg.envelope_tol))
+            rel[est] = np.where(plain, e, std)
         on_env = learning & (np.abs(rel) <= cfg.envelope_tol)
         monitored = frozen & (np.abs(rel) <= cfg.envelope_tol)
         accepted[gi[monitored]] = True
