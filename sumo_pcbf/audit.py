@@ -53,6 +53,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from ._numpy import row_norm
+
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 BoolArray = NDArray[np.bool_]
@@ -92,7 +94,7 @@ def near_pairs(centre: FloatArray, reach: float) -> tuple[IntArray, IntArray]:
     n = centre.shape[0]
     if n < 2 or not reach > 0:
         return np.zeros(0, np.intp), np.zeros(0, np.intp)
-    spread = np.ptp(centre, axis=0)
+    spread = centre.max(axis=0) - centre.min(axis=0)
     axis = int(spread[1] > spread[0])
     order = np.argsort(centre[:, axis], kind="stable")
     along = centre[order, axis]
@@ -129,7 +131,7 @@ def conflict_mask(
     e_i, e_j = heading[i], heading[j]
     same_way = np.einsum("pk,pk->p", e_i, e_j) > SAME_WAY_COS
     mean = e_i + e_j
-    mean /= np.maximum(np.linalg.norm(mean, axis=1), 1e-12)[:, None]
+    mean /= np.maximum(row_norm(mean), 1e-12)[:, None]
     dx = centre[j] - centre[i]
     signed = mean[:, 0] * dx[:, 1] - mean[:, 1] * dx[:, 0]
     lateral = np.abs(signed)

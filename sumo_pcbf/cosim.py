@@ -61,6 +61,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ._numpy import clip
 from .adaptive import StyleTable, pairwise_rows
 from .audit import AuditInput, SafetyAudit, conflict_mask, near_pairs, pair_radius
 from .braking import braking_barrier, braking_rows, pair_inputs, path_cosine, stopping_distance
@@ -531,6 +532,8 @@ class PcbfController:
         # The estimator samples the step whose speeds around it have all arrived.
         self.sample_lag = self.latency_steps + self.smoothing_steps + 1
         self.gate_offsets = gate_offsets(self.smoothing_steps)
+        self._gate_se = gate_slope_se(self.observation.speed_noise_mps, self.gate_offsets, self.dt)
+        self._speed_window = np.concatenate([[1], self.gate_offsets])  # the next speed, then the gate's
         self._speed_ring = np.zeros((64, self.sample_lag + self.smoothing_steps + 2))
         # Step tags of the ring's entries; "never written" must not match any step (-1 included).
         self._speed_ring_step = np.full(self._speed_ring.shape, NEVER, dtype=np.int64)
@@ -865,7 +868,7 @@ class PcbfController:
             self._left_safe_set = int(np.count_nonzero(was_safe)) - kept
             self.counters["invariance_pair_steps"] += int(np.count_nonzero(was_safe))
             self.counters["invariance_kept"] += kept
-        self._safe_keys = np.unique(keys[h >= 0])
+        self._safe_keys = np.sort(keys[h >= 0])  # searched with searchsorted: sorted is enough
 
     def _stop_points(self, snap, pairs: ConflictPairs) -> FloatArray:
         """Distance [m] to the nearest point each vehicle must stop before (inf: none).
@@ -1022,7 +1025,7 @@ class PcbfController:
             if self.nominal_fixed is None
             else np.full(ci.size, self.nominal_fixed)
         )
-        a_cruise = np.clip(self.nominal_gain * (v_des - speed[ci]), -self.nominal_decel, self.nominal_accel)
+        a_cruise = clip(self.nominal_gain * (v_des - speed[ci]), -self.nominal_decel, self.nominal_accel)
         if not self.keep_headway:
             return a_cruise
         merge = (pairs.kind == KIND_MERGE) & ~yielding[pairs.ego]  # yield zones: SUMO's order
@@ -1071,7 +1074,7 @@ class PcbfController:
             need = speed[k] ** 2 / (2.0 * np.maximum(gap - self.standstill_gap, 0.1))
             soft = np.where(need >= self.nominal_decel, -need, np.inf)
             a_follow[k] = np.minimum(a_follow[k], np.where(end, soft, acc))
-        a_follow = np.clip(a_follow[ci], reg.a_min[uid[ci]], self.nominal_accel)
+        a_follow = clip(a_follow[ci], reg.a_min[uid[ci]], self.nominal_accel)
         return np.minimum(a_cruise, a_follow)
 
     def _lane_change_leaders(self, snap, pairs: ConflictPairs, changing: BoolArray):
@@ -1367,9 +1370,9 @@ class PcbfController:
         self._speed_ring_step[uid, col] = self.step_index
 
     def _message_speeds(self, uid: IntArray, steps: IntArray) -> FloatArray:
-        """Message speeds [m/s] of vehicles ``uid`` (m,) at ``steps`` (m, w); NaN where none."""
+        """Message speeds [m/s] of vehicles ``uid`` (m,) at ``steps`` (w,), shape (m, w); NaN where none."""
         col = steps % self._speed_ring.shape[1]
-        u = np.broadcast_to(uid[:, None], steps.shape)
+        u = uid[:, None]
         ok = self._speed_ring_step[u, col] == steps
         return np.where(ok, self._speed_ring[u, col], np.nan)
 
@@ -1580,8 +1583,7 @@ class PcbfController:
         k_rep = g_pairs.other[pk]
         uj_all = prev.uid[j_rep]
         d = self.smoothing_steps
-        window = tau + np.concatenate([[1], self.gate_offsets])  # the next speed, then the gate's
-        speeds = self._message_speeds(uj_all, np.broadcast_to(window, (uj_all.size, window.size)))
+        speeds = self._message_speeds(uj_all, tau + self._speed_window)
         v_next, speeds = speeds[:, 0], speeds[:, 1:]
         a_real = (v_next - prev.speed[j_rep]) / self.dt  # j's speed change over the step
         ok = np.isfinite(a_real) & prev.sent[j_rep]
@@ -1628,7 +1630,7 @@ class PcbfController:
             cfg.saturation_tol,
             cfg.noise_sigmas,
             gate_slopes(speeds, self.gate_offsets, self.dt) if d else None,
-            gate_slope_se(obs.speed_noise_mps, self.gate_offsets, self.dt),
+            self._gate_se,
             obs.speed_noise_mps,
         )
         sat |= behind  # (braking barrier) partners behind the target: the paper's rows, not fitted

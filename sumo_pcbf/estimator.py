@@ -67,6 +67,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._numpy import row_norm
 from .braking import braking_rows, pair_inputs
 
 FloatArray = NDArray[np.float64]
@@ -99,9 +100,14 @@ class StyleSamples(NamedTuple):
     @property
     def noise(self) -> SampleNoise | None:
         """The noise moments for :meth:`StyleEstimator.update` (``None`` when exact)."""
-        if not (np.any(self.var_y) or np.any(self.var_h)):
+        if not (_any(self.var_y) or _any(self.var_h)):
             return None
         return SampleNoise(self.var_y, self.var_h, self.cov_yh)
+
+
+def _any(x: FloatArray | float) -> bool:
+    """``np.any`` of an array or a number, without its wrapper."""
+    return bool(x.any()) if isinstance(x, np.ndarray) else bool(x)
 
 
 class SampleNoise(NamedTuple):
@@ -145,10 +151,11 @@ def style_samples(
     e_j = np.asarray(heading_j, dtype=np.float64)
     v_next = np.asarray(v_j, dtype=np.float64) + np.asarray(a_j, dtype=np.float64)[..., None] * dt * e_j
     v_k = np.asarray(v_k, dtype=np.float64)
-    h = np.einsum("...k,...k->...", dx, dx) - np.asarray(r_safe, dtype=np.float64) ** 2
+    dist2 = np.einsum("...k,...k->...", dx, dx)
+    h = dist2 - np.asarray(r_safe, dtype=np.float64) ** 2
     y = -2.0 * np.einsum("...k,...k->...", dx, v_next - v_k)
-    dist = np.sqrt(np.einsum("...k,...k->...", dx, dx))
-    scale = 2.0 * dist * (np.linalg.norm(v_next, axis=-1) + np.linalg.norm(v_k, axis=-1))
+    dist = np.sqrt(dist2)
+    scale = 2.0 * dist * (row_norm(v_next) + row_norm(v_k))
     if not (position_noise_m > 0 or speed_noise_mps > 0):
         return StyleSamples(h, y, scale)
     g = v_next - v_k
@@ -396,6 +403,26 @@ def _powers(ratio: FloatArray, q: int) -> FloatArray:
     return out
 
 
+def _row_median(x: FloatArray, valid: BoolArray) -> FloatArray:
+    """Median of each row's valid entries (1.0 for a row without any): ``np.nanmedian`` of the
+    masked rows, without its per-call cost (a sort and two picks)."""
+    count = valid.sum(axis=1)
+    ordered = np.sort(np.where(valid, x, np.inf), axis=1)
+    rows = np.arange(x.shape[0])
+    low = ordered[rows, np.maximum(count - 1, 0) // 2]
+    high = ordered[rows, count // 2 - (count == 0)]
+    median = (low + high) / 2.0
+    return np.where((count > 0) & np.isfinite(median), median, 1.0)
+
+
+def _member(x: IntArray, sorted_set: IntArray) -> BoolArray:
+    """``np.isin(x, sorted_set)`` for a sorted array of unique values, by one binary search."""
+    if not sorted_set.size:
+        return np.zeros(x.shape, dtype=bool)
+    at = np.minimum(np.searchsorted(sorted_set, x), sorted_set.size - 1)
+    return sorted_set[at] == x
+
+
 def _group_ranks(slots: IntArray) -> tuple[IntArray, IntArray, BoolArray]:
     """Stable sort order of ``slots``, each entry's rank within its slot, and group starts.
 
@@ -553,7 +580,7 @@ class StyleEstimator:
         pos = np.searchsorted(self._keys, keys)
         found = pos < self._keys.size
         found[found] = self._keys[pos[found]] == keys[found]
-        if not np.all(found):
+        if not found.all():
             new_keys, first = np.unique(keys[~found], return_index=True)
             n_new = new_keys.size
             reused = self._free[:n_new]
@@ -722,10 +749,10 @@ class StyleEstimator:
         # estimate that gathered enough new samples since their last attempt. The wait doubles
         # after each failed attempt (up to the window), so pairs that never interact bindingly
         # (free driving behind a slower car, say) cost little.
-        contra = np.unique(gs[above])
-        pending = gs[~est & (rank == 0)]
+        contra = np.unique(gs[above]) if above.any() else gs[:0]
+        pending = gs[~est & (rank == 0)]  # one sample per slot
         pending = pending[(self._buf_n[pending] >= q + 1) & (self._since[pending] >= self._wait[pending])]
-        candidates = np.union1d(contra, pending)
+        candidates = np.union1d(contra, pending) if contra.size else np.sort(pending)
         if candidates.size:
             ok = self._establish(candidates)
             self._since[candidates] = 0
@@ -733,10 +760,10 @@ class StyleEstimator:
             if ok.any():
                 touched.append(candidates[ok])
                 # Samples of this step that ended up in a fresh fit count as accepted.
-                refit = np.isin(gs, candidates[ok])
+                refit = _member(gs, candidates[ok])
                 accepted[gi[refit]] = True
             # A contradicted pair that cannot be re-established loses its estimate.
-            lost = np.isin(candidates, contra) & ~ok
+            lost = _member(candidates, contra) & ~ok
             self._established[candidates[lost]] = False
 
         if len(touched) > 1:
@@ -899,11 +926,12 @@ class StyleEstimator:
         tn = tb / href[:, None]
         # The ridge acts in the units of the data's rows: y / t is 1 for exact samples, about
         # envelope_tol * y / (k sigma) for noisy ones (whose rows carry that much less weight).
-        with np.errstate(all="ignore"):
-            row_scale = np.nanmedian(np.where(valid, yb / tb, np.nan), axis=1)
-        row_scale = np.where(np.isfinite(row_scale), row_scale, 1.0)
-        ridge_rows = np.sqrt(cfg.ridge) * np.eye(q) * row_scale[:, None, None]
         noisy = np.any(valid & (tb > yb * (1.0 + 1e-9)), axis=1)
+        row_scale = np.ones(cand.size)  # exact samples: y / t = y / y = 1
+        inexact = np.any(valid & (tb != yb), axis=1)
+        if inexact.any():
+            row_scale[inexact] = _row_median(yb[inexact] / tb[inexact], valid[inexact])
+        ridge_rows = np.sqrt(cfg.ridge) * np.eye(q) * row_scale[:, None, None]
 
         def fit(idx: IntArray, keep: BoolArray):
             # Rows weighted by 1/t (1/y for exact samples): relative residuals, as y spans

@@ -86,6 +86,8 @@ from typing import Literal, Protocol
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._numpy import clip
+
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 BoolArray = NDArray[np.bool_]
@@ -261,7 +263,7 @@ def _diagnose(
     if problem.m:
         # A NaN row (broken input) has unknown slack: report it as infinite.
         np.maximum.at(slack, veh, np.where(np.isnan(residual), np.inf, np.maximum(residual, 0.0)))
-    box_nominal = np.clip(problem.a_nom, problem.a_min, problem.a_max)
+    box_nominal = clip(problem.a_nom, problem.a_min, problem.a_max)
     moved = np.abs(accel - box_nominal)
     if problem.dim > 1:
         moved = moved.max(axis=1)
@@ -312,10 +314,10 @@ def _policy_1d(problem: FilterProblem) -> _Policy1D:
     # OPTIMAL and RELAXED (b): clip to [lo, hi]; RELAXED (a): drop the rows behind, clip to [a_min, hi].
     floor = np.where(feasible, lo, a_min)
     with np.errstate(invalid="ignore"):
-        accel = np.clip(a_nom, floor, np.maximum(floor, hi))
+        accel = clip(a_nom, floor, np.maximum(floor, hi))
     accel = np.where(fallback, problem.fallback_accel().reshape(n), accel)
     # Keep the box exactly even where the fallback or a bound came from rounding.
-    accel = np.clip(accel, a_min, a_max)
+    accel = clip(accel, a_min, a_max)
     kept = ~fallback[veh] & (ahead | (behind & feasible[veh]) | flat_ok)
     return _Policy1D(accel, status, kept, fallback)
 

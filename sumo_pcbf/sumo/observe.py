@@ -145,7 +145,7 @@ def read_motion(sim: ModuleType, ids: list[str]) -> tuple[FloatArray, FloatArray
     front = np.array(list(map(fast(sim, "vehicle", "getPosition"), ids)), dtype=np.float64).reshape(n, 2)
     angle = np.fromiter(map(fast(sim, "vehicle", "getAngle"), ids), dtype=np.float64, count=n)
     angle = np.radians(90.0 - angle)
-    heading = np.stack([np.cos(angle), np.sin(angle)], axis=1)
+    heading = np.column_stack((np.cos(angle), np.sin(angle)))
     return speed, lanepos, front, heading
 
 

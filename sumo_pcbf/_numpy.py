@@ -1,0 +1,27 @@
+"""Faster spellings of a few numpy calls on the per-step path, with bit-identical results.
+
+A step works on arrays of tens of vehicles, where numpy's Python-level wrappers cost more than
+the arithmetic: ``np.clip`` is about 2.6 us against 0.7 us for the ufunc beneath it, and
+``np.linalg.norm(x, axis=-1)`` 3.5 us against 1.5 us for the sum it computes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+try:  # the clip ufunc that np.clip ends in (numpy >= 2: numpy._core; 1.x: numpy.core)
+    from numpy._core.umath import clip as _clip_ufunc
+except ImportError:  # pragma: no cover - numpy 1.x
+    from numpy.core.umath import clip as _clip_ufunc
+
+__all__ = ["clip", "row_norm"]
+
+
+def clip(x, lo, hi):
+    """``np.clip(x, lo, hi)`` for float arrays and finite or infinite bounds (both given)."""
+    return _clip_ufunc(x, lo, hi)
+
+
+def row_norm(x: np.ndarray) -> np.ndarray:
+    """``np.linalg.norm(x, axis=-1)`` of a real array: the same sum, without the wrapper."""
+    return np.sqrt(np.add.reduce(x * x, axis=-1))

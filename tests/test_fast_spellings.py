@@ -1,0 +1,88 @@
+"""The per-step path's faster spellings of numpy calls give exactly what the calls they replace give.
+
+A trajectory that changes in its last bit fails the golden runs, so each spelling is checked for
+bit-equality against the numpy call it stands for, on random inputs (hypothesis).
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
+
+from sumo_pcbf._numpy import clip, row_norm
+from sumo_pcbf.adaptive import StyleTable
+from sumo_pcbf.estimator import _member, _row_median
+
+finite = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)
+positive = st.floats(1e-12, 1e12, allow_nan=False, allow_infinity=False)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    x=hnp.arrays(np.float64, st.tuples(st.integers(1, 6), st.integers(1, 30)), elements=positive),
+    data=st.data(),
+)
+def test_row_median_is_nanmedian_of_the_valid_entries(x, data):
+    valid = data.draw(hnp.arrays(np.bool_, x.shape))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN rows
+        ref = np.nanmedian(np.where(valid, x, np.nan), axis=1)
+    ref = np.where(np.isfinite(ref), ref, 1.0)
+    assert np.array_equal(_row_median(x, valid), ref)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    x=hnp.arrays(np.intp, st.integers(0, 40), elements=st.integers(-5, 50)),
+    values=st.sets(st.integers(-5, 50), max_size=20),
+)
+def test_member_is_isin_for_a_sorted_set(x, values):
+    sorted_set = np.array(sorted(values), dtype=np.intp)
+    assert np.array_equal(_member(x, sorted_set), np.isin(x, sorted_set))
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    x=hnp.arrays(np.float64, st.integers(0, 30), elements=st.floats(allow_nan=True)),
+    lo=finite,
+    width=st.floats(0, 1e6),
+    data=st.data(),
+)
+def test_clip_is_np_clip(x, lo, width, data):
+    assert np.array_equal(clip(x, lo, lo + width), np.clip(x, lo, lo + width), equal_nan=True)
+    lows = data.draw(hnp.arrays(np.float64, x.shape, elements=finite))
+    assert np.array_equal(clip(x, lows, np.inf), np.clip(x, lows, np.inf), equal_nan=True)
+    # Signed zeros come out as np.clip gives them (np.maximum would keep -0.0 against 0.0).
+    assert np.signbit(clip(np.array([-0.0]), 0.0, 1.0)) == np.signbit(np.clip(np.array([-0.0]), 0.0, 1.0))
+
+
+@settings(max_examples=200, deadline=None)
+@given(x=hnp.arrays(np.float64, st.tuples(st.integers(0, 30), st.integers(1, 3)), elements=finite))
+def test_row_norm_is_linalg_norm(x):
+    assert np.array_equal(row_norm(x), np.linalg.norm(x, axis=-1))
+
+
+@settings(max_examples=100, deadline=None)
+@given(
+    alpha=hnp.arrays(
+        np.float64,
+        st.tuples(st.integers(0, 12), st.just(2)),
+        elements=st.one_of(st.just(np.nan), st.floats(-1.0, 2.0)),
+    ),
+    data=st.data(),
+)
+def test_respond_classifies_only_converged_estimates(alpha, data):
+    table = StyleTable({"timid": [0.1, 0.0], "plain": [0.3, 1e-4], "bold": [0.8, 0.0]}, r_safe_m=7.5)
+    converged = data.draw(hnp.arrays(np.bool_, alpha.shape[0]))
+    cls = table.classify(alpha)
+    ok = (cls >= 0) & converged
+    expected = np.where(ok, table._answer[np.maximum(cls, 0)], table.default_index)
+    got = table.respond(alpha, converged)
+    assert np.array_equal(got, expected) and got.dtype == expected.dtype
+    assert np.array_equal(
+        table.respond(alpha), np.where(cls >= 0, table._answer[np.maximum(cls, 0)], table.default_index)
+    )
