@@ -191,8 +191,13 @@ class _Turn:
     the worker says so on one pipe and waits for its go on the other, so that the coordinator runs
     the two simulations in alternation, each alone on the machine for ``chunk`` steps."""
 
-    def __init__(self, read_fd: int, write_fd: int, chunk: int) -> None:
-        self.read_fd, self.write_fd, self.chunk = read_fd, write_fd, chunk
+    def __init__(self, read_fd: int, write_fd: int, chunk: int, cpu: int | None = None) -> None:
+        self.read_fd, self.write_fd, self.chunk, self.cpu = read_fd, write_fd, chunk, cpu
+
+    def pin(self) -> None:
+        """Move this process onto the runs' common CPU for the timed window (see ``run_pair``)."""
+        if self.cpu is not None and hasattr(os, "sched_setaffinity"):
+            os.sched_setaffinity(0, {self.cpu})
 
     def wait(self) -> None:
         os.write(self.write_fd, b"r")
@@ -224,6 +229,8 @@ class _Window:
             self.sumo[i] = self.clock.total
             self.n[i] = count_fn()
             if self.turn is not None and i % self.turn.chunk == 0:
+                if i == 0:
+                    self.turn.pin()
                 wall, cpu = time.perf_counter(), time.process_time()
                 self.turn.wait()
                 self.paused_wall += time.perf_counter() - wall
@@ -344,7 +351,7 @@ def _replay_reads(sim) -> float:
 
 def _turn(job: dict) -> _Turn | None:
     pipes = job.get("turn")
-    return None if pipes is None else _Turn(pipes[0], pipes[1], job["chunk"])
+    return None if pipes is None else _Turn(pipes[0], pipes[1], job["chunk"], job.get("cpu"))
 
 
 def worker_plain(job: dict) -> dict:
@@ -598,16 +605,20 @@ def run_pair(jobs: list[dict], tmp: Path, chunk: int) -> list[dict]:
 
     Both warm up side by side; from the window's first step on, the coordinator lets one run
     ``chunk`` steps while the other waits, then the other, so that a slow patch of the machine
-    falls on both alike and their ratio holds even when single runs are not repeatable.
+    falls on both alike and their ratio holds even when single runs are not repeatable. For the
+    window every run moves onto one CPU (the highest this process may use): on a virtual machine
+    the CPUs differ in speed, and two runs taking turns on two CPUs gave ratios from 0.96x to
+    4.1x for the same code, where on one CPU repeated invocations agree to within about 10 %.
     """
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join(p for p in (str(REPO), env.get("PYTHONPATH", "")) if p)
+    cpu = max(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None
     procs, pipes = [], []
     for job in jobs:
         to_child, from_parent = os.pipe()
         from_child, to_parent = os.pipe()
         path = tmp / f"result_{job['size']}_{job['kind']}.json"
-        spec = {**job, "result": str(path), "turn": [to_child, to_parent], "chunk": chunk}
+        spec = {**job, "result": str(path), "turn": [to_child, to_parent], "chunk": chunk, "cpu": cpu}
         proc = subprocess.Popen(
             [sys.executable, str(Path(__file__).resolve()), "--worker", json.dumps(spec)],
             env=env,
@@ -811,6 +822,7 @@ def main(argv: list[str] | None = None) -> int:
             "step_s": STEP_S,
             "steps": args.steps,
             "pair_chunk": args.pair,
+            "one_cpu": bool(args.pair) and hasattr(os, "sched_setaffinity"),  # the pairs' window on one CPU
             "variants": list(args.variants),
             "target_ratio": TARGET_RATIO,
             "sizes": [

@@ -180,8 +180,9 @@ def bench_cosim() -> list[str]:
     doc = _load_json(DOCS / "bench" / "cosim.json")
     paired = doc.get("pair_chunk") or 0
     how = (
-        f"each run timed in alternation with a plain SUMO run, {paired} steps at a time, and its "
-        "ratio taken to that run (the plain column: the one beside the estimator-on run)"
+        f"each run timed in alternation with a plain SUMO run, {paired} steps at a time"
+        + (", both on one CPU" if doc.get("one_cpu") else "")
+        + ", and its ratio taken to that run (the plain column: the one beside the estimator-on run)"
         if paired
         else "one run after the other"
     )
