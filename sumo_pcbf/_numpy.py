@@ -2,7 +2,8 @@
 
 A step works on arrays of tens of vehicles, where numpy's Python-level wrappers cost more than
 the arithmetic: ``np.clip`` is about 2.6 us against 0.7 us for the ufunc beneath it, and
-``np.linalg.norm(x, axis=-1)`` 3.5 us against 1.5 us for the sum it computes.
+``np.linalg.norm(x, axis=-1)`` 3.5 us against 1.5 us for the sum it computes, ``np.full`` about
+twice what an empty array and its ``fill`` cost.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ try:  # the clip ufunc that np.clip ends in (numpy >= 2: numpy._core; 1.x: numpy
 except ImportError:  # pragma: no cover - numpy 1.x
     from numpy.core.umath import clip as _clip_ufunc
 
-__all__ = ["clip", "row_norm"]
+__all__ = ["clip", "full", "row_norm"]
 
 
 def clip(x, lo, hi):
@@ -25,3 +26,11 @@ def clip(x, lo, hi):
 def row_norm(x: np.ndarray) -> np.ndarray:
     """``np.linalg.norm(x, axis=-1)`` of a real array: the same sum, without the wrapper."""
     return np.sqrt(np.add.reduce(x * x, axis=-1))
+
+
+def full(shape, fill_value, dtype=None) -> np.ndarray:
+    """``np.full(shape, fill_value, dtype)`` for a scalar ``fill_value`` (the dtype, when not
+    given, is the value's own, as numpy infers it)."""
+    out = np.empty(shape, dtype=np.asarray(fill_value).dtype if dtype is None else dtype)
+    out.fill(fill_value)
+    return out

@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._numpy import full
 from .pcbf import kappa, pad_alphas, validate_alpha
 
 FloatArray = NDArray[np.float64]
@@ -126,7 +127,7 @@ class StyleTable:
     def aggressiveness(self, alpha: ArrayLike) -> FloatArray:
         """``kappa(h_ref)`` [m^2/s] of each row of ``alpha`` (negative weights clipped to 0)."""
         a = np.clip(np.atleast_2d(np.asarray(alpha, dtype=np.float64)), 0.0, None)
-        return kappa(a, np.full(a.shape[0], self._h_ref))
+        return kappa(a, full(a.shape[0], self._h_ref))
 
     def classify(self, alpha: ArrayLike) -> IntArray:
         """Index of the table style nearest to each estimated ``alpha`` (rows; NaN rows -> -1)."""
@@ -143,7 +144,7 @@ class StyleTable:
             cls = self.classify(alpha)
             return np.where(cls >= 0, self._answer[np.maximum(cls, 0)], self._default)
         # Only converged estimates are classified: the others get the default whatever they say.
-        choice = np.full(alpha.shape[0], self._default, dtype=self._answer.dtype)
+        choice = full(alpha.shape[0], self._default, dtype=self._answer.dtype)
         conv = np.asarray(converged, dtype=bool).nonzero()[0]
         if conv.size:
             cls = self.classify(alpha[conv])

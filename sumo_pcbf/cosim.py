@@ -61,7 +61,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._numpy import clip
+from ._numpy import clip, full
 from .adaptive import StyleTable, pairwise_rows
 from .audit import AuditInput, SafetyAudit, conflict_mask, near_pairs, pair_radius
 from .braking import braking_barrier, braking_rows, pair_inputs, path_cosine, stopping_distance
@@ -255,7 +255,7 @@ class _Registry:
         while cap < n:
             cap *= 2
         for name, dtype, fill in self.FIELDS:
-            arr = np.full(cap, fill, dtype=dtype)
+            arr = full(cap, fill, dtype=dtype)
             if self.cap:
                 arr[: self.cap] = getattr(self, name)
             setattr(self, name, arr)
@@ -386,7 +386,7 @@ def with_near_leaders(pairs: ConflictPairs, snap: Any, i: IntArray, j: IntArray)
     return _sorted_pairs(
         np.concatenate([pairs.ego, ego]),
         np.concatenate([pairs.other, other]),
-        np.concatenate([pairs.kind, np.full(ego.size, KIND_LEADER, np.int8)]),
+        np.concatenate([pairs.kind, full(ego.size, KIND_LEADER, np.int8)]),
         np.concatenate([pairs.gap_m, along]),
     )
 
@@ -404,7 +404,7 @@ def with_route_leaders(pairs: ConflictPairs, route: Any) -> ConflictPairs:
     keep = ~drop
     egos = np.concatenate([pairs.ego[keep], ego])
     other = np.concatenate([pairs.other[keep], route.leader[ego]])
-    kind = np.concatenate([pairs.kind[keep], np.full(ego.size, KIND_LEADER, np.int8)])
+    kind = np.concatenate([pairs.kind[keep], full(ego.size, KIND_LEADER, np.int8)])
     gap = np.concatenate([pairs.gap_m[keep], route.leader_gap[ego]])
     return _sorted_pairs(egos, other, kind, gap)
 
@@ -536,7 +536,7 @@ class PcbfController:
         self._speed_window = np.concatenate([[1], self.gate_offsets])  # the next speed, then the gate's
         self._speed_ring = np.zeros((64, self.sample_lag + self.smoothing_steps + 2))
         # Step tags of the ring's entries; "never written" must not match any step (-1 included).
-        self._speed_ring_step = np.full(self._speed_ring.shape, NEVER, dtype=np.int64)
+        self._speed_ring_step = full(self._speed_ring.shape, NEVER, dtype=np.int64)
         self.step_index = 0
         self._release_every = max(1, round(RELEASE_EVERY_S / self.dt))
         self._released_to = 0  # vehicles last seen before this step have been released
@@ -704,7 +704,7 @@ class PcbfController:
         converged estimate, for the pairwise row."""
         n = len(snap.ids)
         reg, uid, controlled = self.registry, snap.uid, snap.controlled
-        alpha = np.full((n, self.q), np.nan)
+        alpha = full((n, self.q), np.nan)
         alpha[controlled] = self.style_alpha[reg.style[uid[controlled]]]
         primary = self._primary_partner(pairs, n)
         partner_alpha = None
@@ -882,7 +882,7 @@ class PcbfController:
         route = snap.route
         self._lane_end_stop = np.zeros(len(snap.ids), dtype=bool)
         if route is None:
-            return np.full(len(snap.ids), np.inf)
+            return full(len(snap.ids), np.inf)
         stop = route.stop_m.copy()
         blocked = self._junction_blocked(snap, pairs, route.signal_m)
         stop[blocked] = np.minimum(stop[blocked], route.signal_m[blocked])
@@ -930,7 +930,7 @@ class PcbfController:
         # two could disagree and each side wait for the other).
         rows_mask &= ~((pairs.kind == KIND_MERGE) & yielding[pairs.ego])
         ri = rows_mask.nonzero()[0]
-        local = np.full(n, -1, dtype=np.intp)
+        local = full(n, -1, dtype=np.intp)
         ci = controlled.nonzero()[0]
         local[ci] = np.arange(ci.size)
         row_veh, row_c, row_d = [], [], []
@@ -1023,7 +1023,7 @@ class PcbfController:
         v_des = (
             self.geometry.speed_limit[snap.lane[ci]] * reg.speed_factor[uid[ci]]
             if self.nominal_fixed is None
-            else np.full(ci.size, self.nominal_fixed)
+            else full(ci.size, self.nominal_fixed)
         )
         a_cruise = clip(self.nominal_gain * (v_des - speed[ci]), -self.nominal_decel, self.nominal_accel)
         if not self.keep_headway:
@@ -1036,14 +1036,14 @@ class PcbfController:
         # vehicle the nominal keeps a time gap to: leaders and merge partners ahead, and the
         # vehicles a pending lane change is negotiated with (:meth:`_lane_change_leaders`).
         e, o, gap_ff = pairs.ego[ahead], pairs.other[ahead], pairs.gap_m[ahead]
-        floor, extra = np.full(ahead.size, -np.inf), np.zeros(ahead.size)
+        floor, extra = full(ahead.size, -np.inf), np.zeros(ahead.size)
         changing = (pairs.kind == KIND_LANE_CHANGE) & pending[pairs.ego]
         if changing.any():
             more = self._lane_change_leaders(snap, pairs, changing)
             e, o, gap_ff, floor, extra = (
                 np.concatenate(x) for x in zip((e, o, gap_ff, floor, extra), more, strict=True)
             )
-        a_follow = np.full(speed.size, np.inf)
+        a_follow = full(speed.size, np.inf)
         if e.size:
             gap = gap_ff - length[o]  # bumper to bumper (negative for a follower to fall behind)
             # Standing still, the barrier wants the centres r + margin apart: never plan closer.
@@ -1101,7 +1101,7 @@ class PcbfController:
         """
         speed, length = snap.speed, snap.length
         n = speed.size
-        lane_end = snap.route.lane_end_m if snap.route is not None else np.full(n, np.inf)
+        lane_end = snap.route.lane_end_m if snap.route is not None else full(n, np.inf)
         changes = snap.route.changes_left if snap.route is not None else np.zeros(n, np.intp)
         due = lane_end < np.maximum(COURTESY_M, LOOK_AHEAD_S * np.maximum(speed, 10.0) * changes)
         target_leader = (changing & (pairs.gap_m > 0)).nonzero()[0]
@@ -1121,16 +1121,16 @@ class PcbfController:
         gap = np.concatenate([pairs.gap_m[target_leader], -pairs.gap_m[courtesy], pairs.gap_m[fall_back]])
         floor = np.concatenate(
             [
-                np.full(target_leader.size, -self.nominal_decel),
-                np.full(courtesy.size, 0.5 * self.a_min),
+                full(target_leader.size, -self.nominal_decel),
+                full(courtesy.size, 0.5 * self.a_min),
                 fb_floor,
             ]
         )
-        return ego, other, gap, floor, np.full(ego.size, LANE_CHANGE_ROOM_M)
+        return ego, other, gap, floor, full(ego.size, LANE_CHANGE_ROOM_M)
 
     def _primary_partner(self, pairs: ConflictPairs, n: int) -> IntArray:
         """Each vehicle's merge or lane-change partner nearest in gap (-1 if none): its negotiator."""
-        primary = np.full(n, -1, dtype=np.intp)
+        primary = full(n, -1, dtype=np.intp)
         sel = ((pairs.kind == KIND_MERGE) | (pairs.kind == KIND_LANE_CHANGE)).nonzero()[0]
         if sel.size:
             order = sel[np.lexsort((np.abs(pairs.gap_m[sel]), pairs.ego[sel]))]
@@ -1408,7 +1408,7 @@ class PcbfController:
         k = self._braking_rows
         veh, c, d = row_veh[k], row_c[k], row_d[k]
         ahead = c > C_EPS
-        hi = np.full(a_lo.size, np.inf)
+        hi = full(a_lo.size, np.inf)
         np.minimum.at(hi, veh[ahead], d[ahead] / c[ahead])
         need = hi < a_lo
         if not need.any():
@@ -1473,11 +1473,11 @@ class PcbfController:
         n = len(snap.ids)
         ci = snap.controlled.nonzero()[0]
         reg, uid = self.registry, snap.uid
-        a_nom_all = np.full(n, np.nan)
-        a_cmd_all = np.full(n, np.nan)
-        lo_all = np.full(n, np.nan)
-        hi_all = np.full(n, np.nan)
-        status_all = np.full(n, -1, dtype=np.int8)
+        a_nom_all = full(n, np.nan)
+        a_cmd_all = full(n, np.nan)
+        lo_all = full(n, np.nan)
+        hi_all = full(n, np.nan)
+        status_all = full(n, -1, dtype=np.int8)
         if result is not None:
             a_nom_all[ci], a_cmd_all[ci], status_all[ci] = a_nom, accel, result.status
             lo_all[ci], hi_all[ci] = self._a_lo_used, reg.a_max[uid[ci]]
@@ -1651,12 +1651,12 @@ class PcbfController:
             tgt_uid = self.estimator._target[up]
             reg.prev_pos[prev.uid] = np.arange(prev.uid.size)
             reg.prev_pos_step[prev.uid] = tau
-            true_alpha = np.full((up.size, self.q), np.nan)
+            true_alpha = full((up.size, self.q), np.nan)
             has = reg.controlled[tgt_uid] & (reg.prev_pos_step[tgt_uid] == tau)
             true_alpha[has] = prev.alpha[reg.prev_pos[tgt_uid[has]]]
             self.estimate_log.append(
                 (
-                    np.full(up.size, t),  # when the observer has it (the sample is lag steps older)
+                    full(up.size, t),  # when the observer has it (the sample is lag steps older)
                     self.estimator._observer[up].copy(),
                     tgt_uid.copy(),
                     self.estimator.samples_used(up),

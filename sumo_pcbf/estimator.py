@@ -67,7 +67,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._numpy import row_norm
+from ._numpy import full, row_norm
 from .braking import braking_rows, pair_inputs
 
 FloatArray = NDArray[np.float64]
@@ -486,9 +486,9 @@ def _nonneg_solve(R: FloatArray, r: FloatArray) -> FloatArray:
         cost = np.einsum("sk,sk->s", resid, resid)
         better = np.all(th >= 0, axis=1) & np.isfinite(cost) & (cost < best_cost)
         if better.any():
-            full = np.zeros((int(better.sum()), q))
-            full[:, cols] = th[better]
-            best[better] = full
+            padded = np.zeros((int(better.sum()), q))
+            padded[:, cols] = th[better]
+            best[better] = padded
             best_cost[better] = cost[better]
     return best
 
@@ -693,7 +693,7 @@ class StyleEstimator:
         href = self._h_ref[gs]
         z = _powers(gh / href, q)
         yn, tn = gy / href, gt / href
-        rel = np.full(gi.size, np.inf)
+        rel = full(gi.size, np.inf)
         if est.any():
             # Standardised prediction error of the weighted row w = z / t against the pair's
             # fit: e / sqrt(1 + w^T S^-1 w). It is the rise in the fit's residual norm if the
@@ -779,7 +779,7 @@ class StyleEstimator:
         binding, ``(y - kappa(h)) / y`` largest (``y / h`` before the pair has an estimate). A target has
         one row binding at a time; its other partners' samples lie below the envelope by less
         than the noise can tell apart when they are near, and would bias the fit."""
-        score = np.full(h.size, -np.inf)
+        score = full(h.size, -np.inf)
         g = gated.nonzero()[0]
         gs = slots[g]
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -791,7 +791,7 @@ class StyleEstimator:
                 kap = np.einsum("sq,sq->s", z, self._theta[se]) * self._h_ref[se]
                 sc[est] = (y[g][est] - kap) / np.maximum(y[g][est], 1e-300)
         score[g] = sc
-        best = np.full(self._cap, -np.inf)
+        best = full(self._cap, -np.inf)
         np.maximum.at(best, gs, score[g])
         keep = np.zeros(h.size, dtype=bool)
         keep[g] = score[g] >= best[gs]

@@ -33,6 +33,7 @@ import numpy as np
 import pandas as pd
 
 from . import __version__
+from ._numpy import full
 from .cosim import PcbfController, StepRecord
 from .errors import SimulationError
 from .scenario import BASELINE_MODELS, Scenario, load_scenario, scenario_to_dict
@@ -211,7 +212,7 @@ class _TrajectoryWriter:
                 zip(
                     self.COLUMNS,
                     (
-                        np.full(n, rec.time_s),
+                        full(n, rec.time_s),
                         np.asarray(rec.ids, dtype=object),
                         rec.controlled,
                         np.where(lane_ok, lane_edge[lane_idx], ""),

@@ -86,7 +86,7 @@ from typing import Literal, Protocol
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._numpy import clip
+from ._numpy import clip, full
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -293,8 +293,8 @@ def _policy_1d(problem: FilterProblem) -> _Policy1D:
     flat = ~(ahead | behind)  # no control authority (also NaN c: broken below)
     with np.errstate(divide="ignore", invalid="ignore"):
         bound = d / c
-    hi_rows = np.full(n, np.inf)
-    lo_rows = np.full(n, -np.inf)
+    hi_rows = full(n, np.inf)
+    lo_rows = full(n, -np.inf)
     np.minimum.at(hi_rows, veh[ahead], bound[ahead])
     np.maximum.at(lo_rows, veh[behind], bound[behind])
     flat_ok = flat & (d >= 0)
@@ -308,7 +308,7 @@ def _policy_1d(problem: FilterProblem) -> _Policy1D:
     hi = np.minimum(a_max, hi_rows)
     fallback = ~(hi >= a_min) | broken  # the rows ahead cannot be met within the bounds
     feasible = (lo <= hi) & ~fallback  # every row ahead and behind can be met
-    status = np.full(n, _RELAXED, dtype=np.int8)
+    status = full(n, _RELAXED, dtype=np.int8)
     status[feasible & ~flat_unmet] = _OPTIMAL
     status[fallback] = _FALLBACK
     # OPTIMAL and RELAXED (b): clip to [lo, hi]; RELAXED (a): drop the rows behind, clip to [a_min, hi].
@@ -431,9 +431,9 @@ class OsqpFilter:
         A = sp.csc_matrix((data, indices, indptr), shape=(n_con, n_a + n_s))
         P = sp.csc_matrix(
             (
-                np.full(n_a, 2.0),
+                full(n_a, 2.0),
                 np.arange(n_a),
-                np.concatenate([np.arange(n_a + 1), np.full(n_s, n_a)]),
+                np.concatenate([np.arange(n_a + 1), full(n_s, n_a)]),
             ),
             shape=(n_a + n_s, n_a + n_s),
         )
@@ -572,7 +572,7 @@ class OsqpFilter:
                 res, rho, x = again, rho * 10.0, np.array(again.x, dtype=np.float64)
 
         solved = res.info.status_val == osqp.SolverStatus.OSQP_SOLVED
-        raw = x[: n * dim].reshape(n, dim) if solved else np.full((n, dim), np.nan)
+        raw = x[: n * dim].reshape(n, dim) if solved else full((n, dim), np.nan)
         finite = np.all(np.isfinite(raw), axis=1)
         accel = np.clip(np.where(np.isfinite(raw), raw, 0.0), a_min, a_max)
         info = {
@@ -595,7 +595,7 @@ class OsqpFilter:
             info["osqp_replaced"] = float(np.count_nonzero(bad))
             return _diagnose(problem, accel.reshape(problem.a_nom.shape), status, self.name, info)
 
-        status = np.full(n, _OPTIMAL, dtype=np.int8)
+        status = full(n, _OPTIMAL, dtype=np.int8)
         result = _diagnose(problem, accel, status, self.name)
         # Post-check in acceleration units: which rows are violated, and was that the slack's doing?
         with np.errstate(divide="ignore", invalid="ignore"):

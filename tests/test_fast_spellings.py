@@ -13,7 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from sumo_pcbf._numpy import clip, row_norm
+from sumo_pcbf._numpy import clip, full, row_norm
 from sumo_pcbf.adaptive import StyleTable
 from sumo_pcbf.estimator import _member, _row_median
 
@@ -86,3 +86,18 @@ def test_respond_classifies_only_converged_estimates(alpha, data):
     assert np.array_equal(
         table.respond(alpha), np.where(cls >= 0, table._answer[np.maximum(cls, 0)], table.default_index)
     )
+
+
+@settings(max_examples=100, deadline=None)
+@given(
+    n=st.integers(0, 20),
+    value=st.one_of(st.floats(allow_nan=True), st.integers(-(2**31), 2**31), st.booleans()),
+    dtype=st.sampled_from([None, np.float64, np.int8, np.intp, np.int64, bool]),
+)
+def test_full_is_np_full(n, value, dtype):
+    if dtype is not None and not isinstance(value, bool) and np.dtype(dtype).kind in "ib":
+        value = int(np.clip(np.nan_to_num(value), -100, 100))  # representable in every int dtype
+    ours, theirs = full(n, value, dtype), np.full(n, value, dtype)
+    assert ours.dtype == theirs.dtype and ours.shape == theirs.shape
+    assert np.array_equal(ours, theirs, equal_nan=ours.dtype.kind == "f")
+    assert full((n, 2), value, dtype).shape == (n, 2)

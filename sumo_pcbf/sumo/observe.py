@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._numpy import full
 from ..pairs import LaneTable
 from .roadrules import RoadRules
 
@@ -168,15 +169,15 @@ def route_view(
     ids, uid, lane, lanepos = snap.ids, snap.uid, snap.lane, snap.lanepos
     ctrl = snap.controlled.nonzero()[0]  # controlled vehicles are on known lanes
     view = RouteView(
-        leader=np.full(n, -1, dtype=np.intp),
-        leader_gap=np.full(n, np.inf),
+        leader=full(n, -1, dtype=np.intp),
+        leader_gap=full(n, np.inf),
         asked_leader=np.zeros(n, dtype=bool),
-        change_target=np.full(n, -1, dtype=np.intp),
-        lane_end_m=np.full(n, np.inf),
+        change_target=full(n, -1, dtype=np.intp),
+        lane_end_m=full(n, np.inf),
         changes_left=np.zeros(n, dtype=np.intp),
-        stop_m=np.full(n, np.inf),
+        stop_m=full(n, np.inf),
         stop_yellow=np.zeros(n, dtype=bool),
-        signal_m=np.full(n, np.inf),
+        signal_m=full(n, np.inf),
     )
     if ctrl.size == 0:
         return view
