@@ -15,7 +15,7 @@ try:  # the clip ufunc that np.clip ends in (numpy >= 2: numpy._core; 1.x: numpy
 except ImportError:  # pragma: no cover - numpy 1.x
     from numpy.core.umath import clip as _clip_ufunc
 
-__all__ = ["clip", "full", "row_norm"]
+__all__ = ["clip", "full", "in_sorted", "row_norm"]
 
 
 def clip(x, lo, hi):
@@ -34,3 +34,11 @@ def full(shape, fill_value, dtype=None) -> np.ndarray:
     out = np.empty(shape, dtype=np.asarray(fill_value).dtype if dtype is None else dtype)
     out.fill(fill_value)
     return out
+
+
+def in_sorted(x: np.ndarray, sorted_values: np.ndarray) -> np.ndarray:
+    """``np.isin(x, sorted_values)`` for a sorted array (repeats allowed), by one binary search."""
+    if not sorted_values.size:
+        return np.zeros(x.shape, dtype=bool)
+    at = np.minimum(np.searchsorted(sorted_values, x), sorted_values.size - 1)
+    return sorted_values[at] == x

@@ -140,13 +140,9 @@ class StyleTable:
     def respond(self, alpha: ArrayLike, converged: ArrayLike | None = None) -> IntArray:
         """The ego's style index for each neighbour estimate (default where none or unconverged)."""
         alpha = np.atleast_2d(np.asarray(alpha, dtype=np.float64))
-        if converged is None:
-            cls = self.classify(alpha)
-            return np.where(cls >= 0, self._answer[np.maximum(cls, 0)], self._default)
-        # Only converged estimates are classified: the others get the default whatever they say.
         choice = full(alpha.shape[0], self._default, dtype=self._answer.dtype)
-        conv = np.asarray(converged, dtype=bool).nonzero()[0]
-        if conv.size:
-            cls = self.classify(alpha[conv])
-            choice[conv] = np.where(cls >= 0, self._answer[np.maximum(cls, 0)], self._default)
+        # Only converged estimates are classified: the others get the default whatever they say.
+        sel = slice(None) if converged is None else np.asarray(converged, dtype=bool).nonzero()[0]
+        cls = self.classify(alpha[sel])
+        choice[sel] = np.where(cls >= 0, self._answer[np.maximum(cls, 0)], self._default)
         return choice

@@ -61,7 +61,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._numpy import clip, full
+from ._numpy import clip, full, in_sorted
 from .adaptive import StyleTable, pairwise_rows
 from .audit import AuditInput, SafetyAudit, conflict_mask, near_pairs, pair_radius
 from .braking import braking_barrier, braking_rows, pair_inputs, path_cosine, stopping_distance
@@ -690,8 +690,7 @@ class PcbfController:
             a, b = near_pairs(snap.centre[on], self.horizon)
             a, b = on[a], on[b]
             key = snap.lane[a].astype(np.int64) * self.table.n_lanes + snap.lane[b]
-            at = np.minimum(np.searchsorted(overlap, key), overlap.size - 1)
-            hit = overlap[at] == key
+            hit = in_sorted(key, overlap)
             i, j = np.concatenate([i, a[hit]]), np.concatenate([j, b[hit]])
         if not i.size:
             return pairs
@@ -862,8 +861,7 @@ class PcbfController:
         prev = self._safe_keys
         self._left_safe_set = 0
         if prev.size and keys.size:
-            at = np.minimum(np.searchsorted(prev, keys), prev.size - 1)
-            was_safe = prev[at] == keys
+            was_safe = in_sorted(keys, prev)
             kept = int(np.count_nonzero(was_safe & (h >= 0)))
             self._left_safe_set = int(np.count_nonzero(was_safe)) - kept
             self.counters["invariance_pair_steps"] += int(np.count_nonzero(was_safe))

@@ -67,7 +67,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._numpy import full, row_norm
+from ._numpy import full, in_sorted, row_norm
 from .braking import braking_rows, pair_inputs
 
 FloatArray = NDArray[np.float64]
@@ -415,14 +415,6 @@ def _row_median(x: FloatArray, valid: BoolArray) -> FloatArray:
     return np.where((count > 0) & np.isfinite(median), median, 1.0)
 
 
-def _member(x: IntArray, sorted_set: IntArray) -> BoolArray:
-    """``np.isin(x, sorted_set)`` for a sorted array of unique values, by one binary search."""
-    if not sorted_set.size:
-        return np.zeros(x.shape, dtype=bool)
-    at = np.minimum(np.searchsorted(sorted_set, x), sorted_set.size - 1)
-    return sorted_set[at] == x
-
-
 def _group_ranks(slots: IntArray) -> tuple[IntArray, IntArray, BoolArray]:
     """Stable sort order of ``slots``, each entry's rank within its slot, and group starts.
 
@@ -760,10 +752,10 @@ class StyleEstimator:
             if ok.any():
                 touched.append(candidates[ok])
                 # Samples of this step that ended up in a fresh fit count as accepted.
-                refit = _member(gs, candidates[ok])
+                refit = in_sorted(gs, candidates[ok])
                 accepted[gi[refit]] = True
             # A contradicted pair that cannot be re-established loses its estimate.
-            lost = _member(candidates, contra) & ~ok
+            lost = in_sorted(candidates, contra) & ~ok
             self._established[candidates[lost]] = False
 
         if len(touched) > 1:

@@ -13,9 +13,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from sumo_pcbf._numpy import clip, full, row_norm
+from sumo_pcbf._numpy import clip, full, in_sorted, row_norm
 from sumo_pcbf.adaptive import StyleTable
-from sumo_pcbf.estimator import _member, _row_median
+from sumo_pcbf.estimator import _row_median
 
 finite = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)
 positive = st.floats(1e-12, 1e12, allow_nan=False, allow_infinity=False)
@@ -38,11 +38,11 @@ def test_row_median_is_nanmedian_of_the_valid_entries(x, data):
 @settings(max_examples=200, deadline=None)
 @given(
     x=hnp.arrays(np.intp, st.integers(0, 40), elements=st.integers(-5, 50)),
-    values=st.sets(st.integers(-5, 50), max_size=20),
+    values=st.lists(st.integers(-5, 50), max_size=20),
 )
-def test_member_is_isin_for_a_sorted_set(x, values):
-    sorted_set = np.array(sorted(values), dtype=np.intp)
-    assert np.array_equal(_member(x, sorted_set), np.isin(x, sorted_set))
+def test_in_sorted_is_isin_for_a_sorted_array(x, values):
+    sorted_values = np.array(sorted(values), dtype=np.intp)  # repeats included
+    assert np.array_equal(in_sorted(x, sorted_values), np.isin(x, sorted_values))
 
 
 @settings(max_examples=200, deadline=None)
