@@ -113,6 +113,12 @@ COURTESY_M = 100.0  # [m] a route's change this close to its lane's end is due w
 NEAR_REACH_R_SAFE = 3.0
 FALL_BACK_MIN_MPS = 2.0  # [m/s] a vehicle falls back behind a blocking follower only this fast
 LANE_CHANGE_ROOM_M = 1.0  # [m] extra room the nominal plans where a lane change is to happen
+HANDOVER_MPS = 1.0  # [m/s] a vehicle this slow ...
+HANDOVER_LANE_END_M = 5.0  # [m] ... this close to the end of a lane it must leave, whose change is
+# kept back only by SUMO-driven followers' braking, leaves the change to SUMO's own gap acceptance:
+# SUMO asks its drivers to open a gap only for a vehicle that signals the change. On I-24 at
+# penetration 0.5 (seed 2) a vehicle stood 82.4 s at the end of a 94 m acceleration lane with the
+# change held back (SUMO alone: 5.6 s); with the hand-over, 28.8 s (docs/real).
 LC_STRATEGIC = 3.0
 """SUMO's ``lcStrategic`` for controlled vehicles (SUMO's default 1): SUMO's strategic lane changer
 looks ``10 s x lcStrategic`` of driving ahead per lane change a route needs. SUMO's own drivers
@@ -480,6 +486,11 @@ class PcbfController:
                 response=dict(ad.response),
                 default=ad.default or None,
             )
+            # The table's styles at the controller's q (zero-padded or cut), indexed by answer.
+            table_alpha = self.table_rule.alphas
+            width = min(table_alpha.shape[1], self.q)
+            self._table_alpha = np.zeros((table_alpha.shape[0], self.q))
+            self._table_alpha[:, :width] = table_alpha[:, :width]
         est = scenario.estimator
         self.estimate = est.enabled and ctrl.controller in ("pcbf", "pcbf-adaptive")
         self.estimator = StyleEstimator(
@@ -555,6 +566,7 @@ class PcbfController:
             "relaxed_steps": 0,
             "fallback_steps": 0,
             "lane_changes_blocked_steps": 0,
+            "lane_change_handover_steps": 0,  # vehicle-steps whose due change was left to SUMO
             "stop_row_steps": 0,
             "estimator_samples": 0,
             "estimator_accepted": 0,
@@ -710,17 +722,15 @@ class PcbfController:
         if self.adaptive and self.estimate and (controlled & (primary >= 0)).any():
             egos = (controlled & (primary >= 0)).nonzero()[0]
             slots = self.estimator.slots(uid[egos], uid[primary[egos]])
-            est_alpha = self.estimator.alpha(slots)
             conv = self.estimator.converged(slots)
-            choice = self.table_rule.respond(est_alpha, conv)
-            table_alpha = self.table_rule.alphas
-            width = min(table_alpha.shape[1], self.q)
             # Negotiating without a converged estimate: the table's default (the most
             # conservative style unless configured), as the paper's ego without prediction.
-            chosen = np.zeros((egos.size, self.q))
-            chosen[:, :width] = table_alpha[choice, :width]
-            alpha[egos] = chosen
-            partner_alpha = (egos[conv], primary[egos[conv]], est_alpha[conv])
+            choice = full(egos.size, self.table_rule.default_index, dtype=np.intp)
+            est_alpha = self.estimator.alpha(slots[conv])
+            if est_alpha.shape[0]:
+                choice[conv] = self.table_rule.respond(est_alpha)
+            alpha[egos] = self._table_alpha[choice]
+            partner_alpha = (egos[conv], primary[egos[conv]], est_alpha)
         return alpha, partner_alpha
 
     # -- rows --------------------------------------------------------------------------------
@@ -1170,6 +1180,7 @@ class PcbfController:
             pending = snap.controlled & (route.change_target >= 0)
         open_ = np.zeros(n, dtype=bool)
         self._lc_blocking = np.zeros(pairs.ego.size, dtype=bool)
+        self._lc_handover = np.zeros(n, dtype=bool)
         if not pending.any():
             return pending, open_
         reg, uid = self.registry, snap.uid
@@ -1178,6 +1189,7 @@ class PcbfController:
         share = np.where(route.lane_end_m < COURTESY_M, 1.0, 0.5)
         lc = ((pairs.kind == KIND_LANE_CHANGE) & snap.controlled[pairs.ego]).nonzero()[0]
         blocking = self._lc_blocking  # the target-lane neighbours that keep each gate closed
+        soft = np.zeros(pairs.ego.size, dtype=bool)  # ... only by a SUMO driver's braking
         blocking[lc[(geo.h[lc] < 0) | (self._landed_h(snap, pairs, geo, lc) < 0)]] = True
         ahead, behind = lc[pairs.gap_m[lc] > 0], lc[pairs.gap_m[lc] <= 0]
         if ahead.size:
@@ -1221,7 +1233,7 @@ class PcbfController:
                 )
                 b_lo = -np.minimum(inputs[3], inputs[4])
                 brk = braking_rows(*inputs, style, b_lo, reg.accel[uid[fol]], self.dt, self.ballistic)
-                blocking[behind[_braking_bound(brk) < share[ego] * a_min_f]] = True
+                slow = _braking_bound(brk) < share[ego] * a_min_f
             else:
                 rows = pair_rows(
                     g.x_i,
@@ -1235,11 +1247,22 @@ class PcbfController:
                 )
                 with np.errstate(divide="ignore", invalid="ignore"):
                     needed = rows.d / rows.c
-                blocking[behind[(rows.c > 0) & (needed < share[ego] * a_min_f)]] = True
+                slow = (rows.c > 0) & (needed < share[ego] * a_min_f)
+            # Only a SUMO-driven follower's braking (the pair is in the safe set, where it is and
+            # where the change puts the ego): a standing vehicle at the lane's end may leave the
+            # change to SUMO (:data:`HANDOVER_MPS`); every other reason stays hard.
+            soft[behind[slow & ~snap.controlled[fol] & ~blocking[behind]]] = True
+            blocking[behind[slow]] = True
         blocked = np.zeros(n, dtype=bool)
         blocked[pairs.ego[blocking]] = True
         open_ = pending & ~blocked
+        hard = np.zeros(n, dtype=bool)
+        hard[pairs.ego[blocking & ~soft]] = True
+        self._lc_handover = (
+            blocked & ~hard & (snap.speed < HANDOVER_MPS) & (route.lane_end_m < HANDOVER_LANE_END_M)
+        )
         self.counters["lane_changes_blocked_steps"] += int(np.count_nonzero(pending & ~open_))
+        self.counters["lane_change_handover_steps"] += int(np.count_nonzero(self._lc_handover))
         return pending, open_
 
     # -- actuate -----------------------------------------------------------------------------
@@ -1250,7 +1273,7 @@ class PcbfController:
         ci = snap.controlled.nonzero()[0]
         set_accelerations(sim, snap.ids, ci, accel, self.dt)
         reg, uid = self.registry, snap.uid
-        want = np.where(pending & ~lc_open, LC_MODE_BLOCKED, self.lc_mode)
+        want = np.where(pending & ~lc_open & ~self._lc_handover, LC_MODE_BLOCKED, self.lc_mode)
         change = (snap.controlled & (reg.lc_mode[uid] != want)).nonzero()[0]
         V = sim.vehicle
         for k in change.tolist():

@@ -62,7 +62,7 @@ from sumo_pcbf.sumo.networks import (
     find_netconvert,
 )
 
-__all__ = ["CASES", "NetCase", "build_case"]
+__all__ = ["CASES", "EXTRA_CASES", "NetCase", "build_case"]
 
 CASES: tuple[str, ...] = (
     "diverge_queue",
@@ -540,11 +540,11 @@ def _offramp_two_changes() -> _Plan:
     return plan
 
 
-def _accel_lane_merge(plan: _Plan, node_type: str, **node_extra: object) -> None:
-    """2-lane main road, 250 m ramp at 15 deg into a 250 m acceleration lane at node ``merge``."""
+def _accel_lane_merge(plan: _Plan, node_type: str, accel_m: float = 250.0, **node_extra: object) -> None:
+    """2-lane main road, 250 m ramp at 15 deg into an ``accel_m`` acceleration lane at node ``merge``."""
     plan.node("start", 0.0, 0.0)
     plan.node("merge", 500.0, 0.0, node_type, **node_extra)
-    plan.node("merge_end", 750.0, 0.0, "priority")
+    plan.node("merge_end", 500.0 + accel_m, 0.0, "priority")
     plan.node("end", 1100.0, 0.0)
     plan.edge("m0", "start", "merge", 2, MOTORWAY_MPS)
     plan.edge("m1", "merge", "merge_end", 3, MOTORWAY_MPS, accel_lane=True)
@@ -643,6 +643,23 @@ def _weave_short_exit() -> _Plan:
     return plan
 
 
+def _short_accel_lane() -> _Plan:
+    """A 90 m acceleration lane beside a dense right lane (as on I-24's on-ramps): ramp cars of their
+    own vType ``ramp_car``, so a test can control them alone among SUMO's drivers."""
+    plan = _Plan("short_accel_lane", duration_s=260.0)
+    plan.vtypes["car"] = CAR
+    plan.vtypes["ramp_car"] = CAR
+    _accel_lane_merge(plan, "priority", accel_m=90.0)
+    main = ("m0", "m1", "m2")
+    plan.flow(_Flow("main_l0", "car", main, 0.0, 1700.0, 0, 25.0))
+    plan.flow(_Flow("main_l1", "car", main, 0.5, 1200.0, 1, 25.0))
+    plan.flow(_Flow("ramp", "ramp_car", ("ramp", "m1", "m2"), 1.0, 300.0, 0, 15.0))
+    return plan
+
+
+# Cases a single test builds (not run by every parametrised road-case test).
+EXTRA_CASES: tuple[str, ...] = ("short_accel_lane",)
+
 _PLANS = {
     "diverge_queue": _diverge_queue,
     "two_merges": _two_merges,
@@ -652,8 +669,9 @@ _PLANS = {
     "priority_junction": _priority_junction,
     "trucks": _trucks,
     "weave_short_exit": _weave_short_exit,
+    "short_accel_lane": _short_accel_lane,
 }
-assert tuple(_PLANS) == CASES
+assert tuple(_PLANS) == CASES + EXTRA_CASES
 
 
 def build_case(name: str, out_dir: Path) -> NetCase:

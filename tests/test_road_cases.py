@@ -17,6 +17,7 @@ import pytest
 from invariants import Checks
 from netcases import CASES, build_case
 
+from sumo_pcbf import cosim
 from sumo_pcbf.runner import run
 from sumo_pcbf.scenario import load_scenario
 
@@ -25,11 +26,13 @@ pytestmark = [pytest.mark.sumo, pytest.mark.slow]
 MAX_STANDING_S = 60.0
 
 
-def _run_case(name: str, penetration: float, tmp_path, controller: str = "pcbf-adaptive"):
+def _run_case(
+    name: str, penetration: float, tmp_path, controller: str = "pcbf-adaptive", more: tuple[str, ...] = ()
+):
     case = build_case(name, tmp_path / "net")
     # A minute more than the demand needs with SUMO's drivers, so every vehicle can arrive.
     overrides = ["simulation.warmup_s=0", f"simulation.duration_s={case.duration_s + 60}"]
-    overrides += [f'control.controller="{controller}"', f"control.penetration={penetration}"]
+    overrides += [f'control.controller="{controller}"', f"control.penetration={penetration}", *more]
     scenario = load_scenario(None, overrides, sumocfg=case.sumocfg)
     checks = Checks()
     result = run(scenario, out_dir=tmp_path / "out", progress=False, **checks.kwargs())
@@ -68,6 +71,27 @@ def test_red_light_stops_every_controlled_vehicle(tmp_path):
     assert s["red_light_violations"] == 0
     ramp = [t for t in trips if t["id"].startswith("ramp.")]
     assert ramp and max(float(t["waitingTime"]) for t in ramp) > 1.0  # someone waited at red
+
+
+@pytest.mark.parametrize("handover", [True, False])
+def test_standing_at_an_acceleration_lanes_end_hands_the_change_to_sumo(handover, tmp_path, monkeypatch):
+    """Controlled ramp cars among SUMO's drivers on a 90 m acceleration lane beside a dense lane:
+    a car stopped at the lane's end, held back only by SUMO-driven followers, leaves the change to
+    SUMO, whose drivers then open a gap. Without the hand-over (threshold below any speed) a car
+    stands there for tens of seconds, which shows the test can fail."""
+    if not handover:
+        monkeypatch.setattr(cosim, "HANDOVER_MPS", -1.0)
+    _case, s, checks, trips = _run_case(
+        "short_accel_lane", 1.0, tmp_path, more=('control.vtypes=["ramp_car"]',)
+    )
+    assert s["cavs_inserted"] > 5 and s["cavs_inserted"] < s["vehicles_inserted"]
+    assert s["collisions"] == 0 and s["emergency_stops"] == 0 and s["teleports"] == 0
+    assert s["safe_set_violations"] == 0 and checks.sumo.violations == 0
+    assert len(trips) == s["vehicles_inserted"]
+    if handover:
+        assert s["max_standing_s"] <= 10.0, s["max_standing_s"]
+    else:
+        assert s["max_standing_s"] > 20.0, s["max_standing_s"]
 
 
 def test_audit_matches_brute_force_where_pairs_are_unsafe():
