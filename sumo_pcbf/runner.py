@@ -10,7 +10,8 @@
 Trajectories and estimates go to disk in part files while the run goes (at least every
 :data:`FLUSH_EVERY_S` of wall time), so a run that fails or is killed leaves what it had done on
 disk; ``summary.json`` says ``"running"`` from the start, and ``"failed"`` (and why) or
-``"interrupted"`` when the run ended so.
+``"interrupted"`` when the run ended so. The joined files have row groups of :data:`FLUSH_ROWS`
+rows whenever the flushes fell: the same run writes the same bytes.
 """
 
 from __future__ import annotations
@@ -103,6 +104,7 @@ SUMMARY_NUMBERS = (
 """Numeric figures of ``summary.json`` (what ``--require`` may name)."""
 
 FLUSH_ROWS = 200_000  # trajectory rows per part file at most
+KEEP_PART_ROWS = 1_000_000  # parts of up to this many rows in all are joined from memory
 FLUSH_EVERY_S = 2.0  # [s] of wall time between flushes at most: a killed run loses at most this
 STOP_SIGNALS = ("SIGINT", "SIGTERM")
 
@@ -152,6 +154,10 @@ class _PartWriter:
         self.parts = None if path is None else path.with_name(path.stem + ".parts")
         self.frames: list[pd.DataFrame] = []
         self.written: list[Path] = []
+        # The parts as Arrow tables while they are few (:data:`KEEP_PART_ROWS`): the join then
+        # writes them from memory instead of reading every part back.
+        self.tables: list[Any] | None = []
+        self.table_rows = 0
 
     def write(self, frame: pd.DataFrame) -> None:
         if frame.empty:  # nothing to keep (and an empty text column has no Parquet type)
@@ -159,10 +165,20 @@ class _PartWriter:
         if self.parts is None:
             self.frames.append(frame)
             return
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
         self.parts.mkdir(exist_ok=True)
         part = self.parts / f"part-{len(self.written):05d}.parquet"
-        frame.to_parquet(part, index=False)
+        table = pa.Table.from_pandas(frame, preserve_index=False)  # what to_parquet writes
+        pq.write_table(table, part)
         self.written.append(part)
+        if self.tables is not None:
+            self.table_rows += len(frame)
+            if self.table_rows <= KEEP_PART_ROWS:
+                self.tables.append(table)
+            else:
+                self.tables = None  # too many rows to hold: the join reads the parts back
 
     def close(self, empty: dict[str, Any]) -> pd.DataFrame | None:
         """Join the parts into the file (``empty``: the columns of a table without rows); returns
@@ -174,13 +190,33 @@ class _PartWriter:
             return None
         import pyarrow.parquet as pq
 
+        tables = self.tables if self.tables is not None else map(pq.read_table, self.written)
         with pq.ParquetWriter(self.path, pq.read_schema(self.written[0])) as writer:
-            for part in self.written:
-                writer.write_table(pq.read_table(part))
+            for block in _row_groups(tables, FLUSH_ROWS):
+                writer.write_table(block)
         for part in self.written:
             part.unlink()
         self.parts.rmdir()
         return None
+
+
+def _row_groups(tables, rows: int):
+    """The rows of ``tables`` (Arrow, one schema) in contiguous blocks of ``rows`` (the last one
+    shorter): the joined file's row groups do not depend on when the run flushed its parts (a
+    wall-time matter), so the same run writes the same bytes."""
+    import pyarrow as pa
+
+    pending, n = [], 0
+    for table in tables:
+        pending.append(table)
+        n += table.num_rows
+        while n >= rows:
+            block = pa.concat_tables(pending)
+            yield block.slice(0, rows).combine_chunks()
+            rest = block.slice(rows)
+            pending, n = [rest], rest.num_rows
+    if n:
+        yield pa.concat_tables(pending).combine_chunks()
 
 
 class _TrajectoryWriter:

@@ -75,18 +75,20 @@ def test_a_full_disk_stops_the_run_with_one_line_and_keeps_what_was_written(tmp_
     ``summary.json`` (status failed, the reason) stay on disk."""
     import errno
 
+    import pyarrow.parquet as pq
+
     from sumo_pcbf import cli, runner
 
     writes = []
-    original = pd.DataFrame.to_parquet
+    original = pq.write_table  # how a part goes to disk
 
-    def to_parquet(frame, path, *args, **kwargs):
+    def write_table(table, path, *args, **kwargs):
         writes.append(path)
         if len(writes) >= 3:
             raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
-        return original(frame, path, *args, **kwargs)
+        return original(table, path, *args, **kwargs)
 
-    monkeypatch.setattr(pd.DataFrame, "to_parquet", to_parquet)
+    monkeypatch.setattr(pq, "write_table", write_table)
     monkeypatch.setattr(runner, "FLUSH_EVERY_S", 0.0)  # flush every step
     out = tmp_path / "run"
     short = ["--set", "simulation.duration_s=20", "--set", "simulation.warmup_s=5"]
@@ -100,6 +102,32 @@ def test_a_full_disk_stops_the_run_with_one_line_and_keeps_what_was_written(tmp_
     # The two parts written before the failure, joined into the one file as at any end of a run.
     kept = pd.read_parquet(out / "trajectories.parquet")
     assert kept.time_s.nunique() == 2 and not (out / "trajectories.parts").exists()
+
+
+def test_the_joined_files_do_not_depend_on_when_parts_were_flushed(tmp_path, monkeypatch):
+    """Parts flushed as the wall clock says or at every step, joined from memory or read back from
+    disk: the same run writes byte-identical trajectory and estimate files (their row groups are
+    cut at fixed row counts, not where the flushes fell)."""
+    from sumo_pcbf import runner
+
+    short = ["simulation.duration_s=40", "simulation.warmup_s=5"]
+    names = ("trajectories.parquet", "estimates.parquet")
+
+    def files(folder: str) -> list[bytes]:
+        runner.run(None, out_dir=tmp_path / folder, overrides=short, progress=False)
+        return [(tmp_path / folder / name).read_bytes() for name in names]
+
+    clock = files("clock")
+    monkeypatch.setattr(runner, "FLUSH_EVERY_S", 0.0)  # a part per step
+    assert files("steps_memory") == clock
+    monkeypatch.setattr(runner, "KEEP_PART_ROWS", 0)  # the join reads every part back
+    assert files("steps_disk") == clock
+    monkeypatch.setattr(runner, "FLUSH_ROWS", 1000)  # row groups cut inside and across parts
+    disk = files("groups_disk")
+    monkeypatch.setattr(runner, "KEEP_PART_ROWS", 10**9)
+    assert files("groups_memory") == disk != clock
+    kept = pd.read_parquet(tmp_path / "groups_disk" / "trajectories.parquet")
+    assert kept.equals(pd.read_parquet(tmp_path / "clock" / "trajectories.parquet")) and len(kept) > 1000
 
 
 @pytest.mark.skipif(os.geteuid() == 0, reason="root can write into a read-only folder")
