@@ -94,6 +94,7 @@ from .paper_experiments import (
 )
 from .paper_runner import (
     scenario_path,
+    shared_workers,
 )
 
 
@@ -164,10 +165,11 @@ def run_paper(
         ),
         "noise": lambda: _noise(results, quick, n, progress),
     }
-    for name in chosen:
-        if progress:
-            print(f"sumo-pcbf paper: {name}", file=sys.stderr, flush=True)
-        results[name] = runners[name]()
+    with shared_workers(n):
+        for name in chosen:
+            if progress:
+                print(f"sumo-pcbf paper: {name}", file=sys.stderr, flush=True)
+            results[name] = runners[name]()
     from .. import __version__
     from ..sumo.session import SUMO_VERSION
 

@@ -10,9 +10,10 @@ import sys
 import tempfile
 import time
 import xml.etree.ElementTree as ET
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager, nullcontext
 from pathlib import Path
 from typing import Any
 
@@ -341,8 +342,31 @@ def _run_case(spec: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+_SHARED_POOL: ProcessPoolExecutor | None = None
+
+
+@contextmanager
+def shared_workers(workers: int) -> Iterator[None]:
+    """Inside, :func:`_execute` sends every experiment's cases to one pool of ``workers`` SUMO
+    processes, spawned once: a pool per experiment paid the workers' start (imports, libsumo) five
+    times and left a worker idle at the end of each experiment."""
+    global _SHARED_POOL
+    if workers <= 1:
+        yield
+        return
+    ctx = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        _SHARED_POOL = pool
+        try:
+            yield
+        finally:
+            _SHARED_POOL = None
+
+
 def _execute(specs: list[dict[str, Any]], workers: int, progress: bool, label: str) -> list[dict[str, Any]]:
-    """Run the cases (in order of ``specs``), ``workers`` SUMO processes at a time."""
+    """Run the cases (in order of ``specs``), ``workers`` SUMO processes at a time (those of
+    :func:`shared_workers` when inside it)."""
+    global _SHARED_POOL
     results: list[dict[str, Any] | None] = [None] * len(specs)
 
     def report(k: int, res: dict[str, Any]) -> None:
@@ -363,12 +387,19 @@ def _execute(specs: list[dict[str, Any]], workers: int, progress: bool, label: s
         # spawn-based code this needs the caller's script to guard its entry point; a pool that
         # cannot start (or dies) falls back to running the remaining cases here, one by one.
         ctx = multiprocessing.get_context("spawn")
+        shared = _SHARED_POOL
         try:
-            with ProcessPoolExecutor(max_workers=min(workers, len(specs)), mp_context=ctx) as pool:
+            with (
+                nullcontext(shared)
+                if shared is not None
+                else ProcessPoolExecutor(max_workers=min(workers, len(specs)), mp_context=ctx) as pool
+            ):
                 futures = {pool.submit(_run_case, spec): k for k, spec in enumerate(specs)}
                 for fut in as_completed(futures):
                     report(futures[fut], fut.result())
         except BrokenProcessPool:
+            if shared is not None:
+                _SHARED_POOL = None  # later experiments start their own
             print("sumo-pcbf paper: worker processes failed; running the cases here", file=sys.stderr)
             for k, spec in enumerate(specs):
                 if results[k] is None:
