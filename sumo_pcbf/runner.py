@@ -10,7 +10,7 @@
 Trajectories and estimates go to disk in part files while the run goes (at least every
 :data:`FLUSH_EVERY_S` of wall time), so a run that fails or is killed leaves what it had done on
 disk; ``summary.json`` says ``"running"`` from the start, and ``"failed"`` (and why) or
-``"interrupted"`` when the run ended so. The joined files have row groups of :data:`FLUSH_ROWS`
+``"interrupted"`` when the run ended so. The joined files have row groups of :data:`ROW_GROUP_ROWS`
 rows whenever the flushes fell: the same run writes the same bytes.
 """
 
@@ -104,7 +104,9 @@ SUMMARY_NUMBERS = (
 """Numeric figures of ``summary.json`` (what ``--require`` may name)."""
 
 FLUSH_ROWS = 200_000  # trajectory rows per part file at most
-KEEP_PART_ROWS = 1_000_000  # parts of up to this many rows in all are joined from memory
+ROW_GROUP_ROWS = 65_536  # rows per row group of the joined files (the join holds about two)
+KEEP_PART_ROWS = FLUSH_ROWS  # parts of up to this many rows in all are joined from memory (the
+# default run's 110,000 rows are; a long run's parts are read back, so memory stays bounded)
 FLUSH_EVERY_S = 2.0  # [s] of wall time between flushes at most: a killed run loses at most this
 STOP_SIGNALS = ("SIGINT", "SIGTERM")
 
@@ -188,12 +190,15 @@ class _PartWriter:
         if not self.written:
             pd.DataFrame(empty).to_parquet(self.path, index=False)
             return None
+        import pyarrow as pa
         import pyarrow.parquet as pq
 
         tables = self.tables if self.tables is not None else map(pq.read_table, self.written)
         with pq.ParquetWriter(self.path, pq.read_schema(self.written[0])) as writer:
-            for block in _row_groups(tables, FLUSH_ROWS):
+            for block in _row_groups(tables, ROW_GROUP_ROWS):
                 writer.write_table(block)
+                del block
+                pa.default_memory_pool().release_unused()  # keep the join's peak memory low
         for part in self.written:
             part.unlink()
         self.parts.rmdir()

@@ -122,7 +122,8 @@ def test_the_joined_files_do_not_depend_on_when_parts_were_flushed(tmp_path, mon
     assert files("steps_memory") == clock
     monkeypatch.setattr(runner, "KEEP_PART_ROWS", 0)  # the join reads every part back
     assert files("steps_disk") == clock
-    monkeypatch.setattr(runner, "FLUSH_ROWS", 1000)  # row groups cut inside and across parts
+    monkeypatch.setattr(runner, "ROW_GROUP_ROWS", 1000)  # row groups cut inside and across parts
+    monkeypatch.setattr(runner, "FLUSH_ROWS", 700)
     disk = files("groups_disk")
     monkeypatch.setattr(runner, "KEEP_PART_ROWS", 10**9)
     assert files("groups_memory") == disk != clock
