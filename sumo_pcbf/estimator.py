@@ -393,14 +393,86 @@ class UpdateReport:
     updated_slots: IntArray  # pairs whose estimate changed in this update
 
 
+def _power_columns(ratio: FloatArray, q: int) -> FloatArray:
+    """``[r, r^3, ..., r^(2q-1)]`` along a new first axis, shape ``(q, *ratio.shape)``."""
+    r2 = ratio * ratio
+    out = np.empty((q, *ratio.shape))
+    out[0] = ratio
+    for p in range(1, q):
+        np.multiply(out[p - 1], r2, out=out[p])
+    return out
+
+
 def _powers(ratio: FloatArray, q: int) -> FloatArray:
     """``[r, r^3, ..., r^(2q-1)]`` along a new last axis."""
-    r2 = ratio * ratio
-    out = np.empty((*ratio.shape, q))
-    out[..., 0] = ratio
-    for p in range(1, q):
-        out[..., p] = out[..., p - 1] * r2
-    return out
+    return np.moveaxis(_power_columns(ratio, q), 0, -1)
+
+
+# -- small systems, one vector operation per matrix entry -----------------------------------------
+# Every pair holds a q x q system (q <= 6). Stacked as (n, q, q), numpy's batched routines and
+# einsum cost several microseconds a call whatever n, and a column of a stack is a strided view;
+# as contiguous columns (q, q, n) the substitutions and rotations below are a few dozen vector
+# operations over all pairs, with the same arithmetic in the same order.
+
+
+def _columns(a: FloatArray) -> FloatArray:
+    """A stack ``(n, ...)`` as contiguous columns ``(..., n)``."""
+    return a.transpose(*range(1, a.ndim), 0).copy()
+
+
+def _dot_columns(a: FloatArray, b: FloatArray) -> FloatArray:
+    """``sum_p a[p] * b[p]`` over the first axis (``einsum("sq,sq->s")`` of the stacks)."""
+    acc = a[0] * b[0]
+    for p in range(1, a.shape[0]):
+        acc += a[p] * b[p]
+    return acc
+
+
+def _back_substitute(Rc: FloatArray, rc: FloatArray) -> FloatArray:
+    """``R theta = r`` for upper-triangular ``R``, in columns: ``Rc (q, q, n)``, ``rc (q, n)``."""
+    q = rc.shape[0]
+    theta = np.empty_like(rc)
+    for p in range(q - 1, -1, -1):
+        acc = rc[p]
+        if p + 1 < q:
+            acc = acc - _dot_columns(Rc[p, p + 1 :], theta[p + 1 :])
+        np.divide(acc, Rc[p, p], out=theta[p])
+    return theta
+
+
+def _forward_substitute(Rc: FloatArray, wc: FloatArray) -> FloatArray:
+    """``R^T u = w`` for upper-triangular ``R``, in columns: ``Rc (q, q, n)``, ``wc (q, n)``."""
+    q = wc.shape[0]
+    u = np.empty_like(wc)
+    for p in range(q):
+        acc = wc[p]
+        if p:
+            acc = acc - _dot_columns(Rc[:p, p], u[:p])
+        np.divide(acc, Rc[p, p], out=u[p])
+    return u
+
+
+def _rotate_columns(Rc: FloatArray, rc: FloatArray, wc: FloatArray, target: FloatArray) -> None:
+    """Add the rows ``(w, target)`` to ``(R, r)`` in place by one Givens rotation per term."""
+    q = rc.shape[0]
+    z = list(wc)
+    y = target
+    for p in range(q):
+        # R's diagonal never vanishes (the ridge floor), so the rotation is defined.
+        inv = 1.0 / np.hypot(Rc[p, p], z[p])
+        cos = Rc[p, p] * inv
+        sin = z[p] * inv
+        Rc[p, p] = cos * Rc[p, p] + sin * z[p]  # the row's own term rotates to 0: not kept
+        for k in range(p + 1, q):
+            Rk = Rc[p, k]
+            rotated = cos * Rk + sin * z[k]
+            z[k] = cos * z[k] - sin * Rk
+            Rk[...] = rotated
+        rp = rc[p]
+        rotated = cos * rp + sin * y
+        if p + 1 < q:  # the row's last residual is not needed
+            y = cos * y - sin * rp
+        rp[...] = rotated
 
 
 def _row_median(x: FloatArray, valid: BoolArray) -> FloatArray:
@@ -431,26 +503,6 @@ def _group_ranks(slots: IntArray) -> tuple[IntArray, IntArray, BoolArray]:
     rank = np.empty_like(rank_sorted)
     rank[order] = rank_sorted
     return order, rank, first
-
-
-def _solve_upper(R: FloatArray, r: FloatArray) -> FloatArray:
-    """Back substitution ``R theta = r`` for a stack of small upper-triangular ``R``."""
-    q = R.shape[-1]
-    theta = np.empty_like(r)
-    for p in range(q - 1, -1, -1):
-        acc = r[:, p] - np.einsum("sk,sk->s", R[:, p, p + 1 :], theta[:, p + 1 :])
-        theta[:, p] = acc / R[:, p, p]
-    return theta
-
-
-def _solve_lower_transposed(R: FloatArray, w: FloatArray) -> FloatArray:
-    """Forward substitution ``R^T u = w`` for a stack of small upper-triangular ``R``."""
-    q = R.shape[-1]
-    u = np.empty_like(w)
-    for p in range(q):
-        acc = w[:, p] - np.einsum("sk,sk->s", R[:, :p, p], u[:, :p])
-        u[:, p] = acc / R[:, p, p]
-    return u
 
 
 def _nonneg_solve(R: FloatArray, r: FloatArray) -> FloatArray:
@@ -511,7 +563,6 @@ class StyleEstimator:
             "r": (cap, q),
             "theta": (cap, q),
             "h_ref": (cap,),
-            "rel_se": (cap,),
             "n_used": (cap,),
             "established": (cap,),
             "noisy": (cap,),
@@ -549,6 +600,10 @@ class StyleEstimator:
             if old:
                 arr[:old] = getattr(self, "_" + name)[:old]
             setattr(self, "_" + name, arr)
+        # Flat views of the stacks (all C-contiguous from np.zeros), for one-index scatters: a
+        # two-index or row scatter into a stack costs several times a flat one.
+        self._R_rows = self._R.reshape(cap, q * q)
+        self._buffers_flat = tuple(getattr(self, name).reshape(-1) for name in ("_buf_h", "_buf_y", "_buf_s"))
         self._cap = cap
 
     @property
@@ -620,7 +675,7 @@ class StyleEstimator:
     def forget(self, slots: ArrayLike) -> None:
         """Reset the given pairs to no data (their slots stay assigned to the same pairs)."""
         s = np.asarray(slots, dtype=np.intp)
-        names = ("R", "r", "theta", "h_ref", "rel_se", "n_used", "stable", "buf_n", "buf_pos", "since")
+        names = ("R", "r", "theta", "h_ref", "n_used", "stable", "buf_n", "buf_pos", "since")
         for name in (*names, "above_run"):
             getattr(self, "_" + name)[s] = 0
         self._R[s] = np.sqrt(self.config.ridge) * np.eye(self.config.q)
@@ -674,18 +729,23 @@ class StyleEstimator:
         gt = self._tolerance_scale(gs, gh, gy, noise, gi, h.size)
         if noise is not None:
             self._noisy[gs] = True
-        order, rank, first = _group_ranks(gs)
-        # Targets met with several partners in one step need strided seeds (see _establish).
-        self._partners_seen = max(self._partners_seen, int(rank.max(initial=0)) + 1)
-        self._push(gs, gh, gy, gt, order, rank, first)
+        if self._distinct(gs):  # the usual case: one sample per pair
+            rank = np.zeros(gs.size, dtype=np.intp)
+            self._push(gs, gh, gy, gt)
+        else:
+            order, rank, first = _group_ranks(gs)
+            # Targets met with several partners in one step need strided seeds (see _establish).
+            self._partners_seen = max(self._partners_seen, int(rank.max()) + 1)
+            self._push(gs, gh, gy, gt, order, rank, first)
 
         est = self._established[gs]
         frozen = est & (self._stable[gs] >= cfg.converge_updates)
         learning = est & ~frozen
         href = self._h_ref[gs]
-        z = _powers(gh / href, q)
+        zc = _power_columns(gh / href, q)
         yn, tn = gy / href, gt / href
         rel = full(gi.size, np.inf)
+        columns = None  # R and theta of the established samples' pairs, as columns
         if est.any():
             # Standardised prediction error of the weighted row w = z / t against the pair's
             # fit: e / sqrt(1 + w^T S^-1 w). It is the rise in the fit's residual norm if the
@@ -696,11 +756,17 @@ class StyleEstimator:
             # exact binding sample misses it by more than the tolerance (measured: 1.5e-9 at
             # h = 43 m^2 from a fit at 11000-13000 m^2), which is no contradiction (the estimate
             # was lost and re-established from samples at one h).
-            se = gs[est]
-            wz = z[est] / tn[est, None]
-            e = yn[est] / tn[est] - np.einsum("sq,sq->s", wz, self._theta[se])
-            u = _solve_lower_transposed(self._R[se], wz)
-            std = e / np.sqrt(1.0 + np.einsum("sq,sq->s", u, u))
+            every = bool(est.all())
+            se = gs if every else gs[est]
+            tn_e = tn if every else tn[est]
+            wz = (zc if every else zc[:, est]) / tn_e
+            yz = (yn if every else yn[est]) / tn_e
+            theta = _columns(self._theta.take(se, axis=0))
+            e = yz - _dot_columns(wz, theta)
+            Rc = _columns(self._R.take(se, axis=0))
+            u = _forward_substitute(Rc, wz)
+            std = e / np.sqrt(1.0 + _dot_columns(u, u))
+            columns = (Rc, theta, wz, yz)
             noisy = gt[est] > gy[est] * (1.0 + 1e-9)
             # A noisy sample is judged by its plain residual where it lies above the estimate of
             # a learning pair (the binding samples are the envelope, so a fit below one of them
@@ -722,17 +788,29 @@ class StyleEstimator:
             above &= ~noisy_sample | (self._above_run[gs] >= NOISY_CONTRADICTIONS)
 
         touched = []
+        rotated = None
         if on_env.any():
             s_on = gs[on_env]
             # Keep features near 1: move a pair's units when h drifted a decade from h_ref.
-            drift = np.abs(np.log10(gh[on_env] / href[on_env])) > 1.0
+            ratio = gh[on_env] / href[on_env]
+            drift = (ratio > 10.0) | (ratio < 0.1)
             if drift.any():
                 moved, first = np.unique(s_on[drift], return_index=True)
                 self._rescale(moved, gh[on_env][drift][first])
                 href = self._h_ref[gs]
-                z = _powers(gh / href, q)
+                zc = _power_columns(gh / href, q)
                 yn, tn = gy / href, gt / href
-            self._rotate_in(s_on, z[on_env] / tn[on_env, None], yn[on_env] / tn[on_env], rank[on_env])
+                columns = None
+            # Every established sample on the envelope, one per pair (the usual learning step):
+            # the pairs' R and weighted rows formed for the test above are the ones to rotate in.
+            reuse = columns is not None and s_on.size == se.size and not rank.any()
+            if reuse:
+                Rc, _, w_on, y_on = columns
+            else:
+                Rc, w_on, y_on = None, zc[:, on_env] / tn[on_env], yn[on_env] / tn[on_env]
+            rotated = self._rotate_in(s_on, w_on, y_on, rank[on_env], Rc)
+            if not reuse:
+                columns = None
             np.add.at(self._n_used, s_on, 1)
             accepted[gi[on_env]] = True
             touched.append(s_on if rank.max(initial=0) == 0 else np.unique(s_on))
@@ -763,7 +841,10 @@ class StyleEstimator:
         else:
             updated = touched[0] if touched else np.zeros(0, np.intp)
         if updated.size:
-            self._solve(updated)
+            if rotated is not None and updated is s_on:  # nothing else changed: solve what was rotated
+                self._solve(updated, *rotated, None if columns is None else columns[1])
+            else:
+                self._solve(updated)
         return UpdateReport(accepted, gated, updated)
 
     def _most_binding(self, slots: IntArray, h: FloatArray, y: FloatArray, gated: BoolArray) -> BoolArray:
@@ -833,33 +914,37 @@ class StyleEstimator:
         self._theta[slots] = self._theta[slots] * D / ratio[:, None]
         self._h_ref[slots] = new_href
 
-    def _rotate_in(self, slots: IntArray, w: FloatArray, target: FloatArray, rank: IntArray) -> None:
-        """Add weighted rows ``(w, target)`` to the square-root information ``(R, r)`` by Givens
-        rotations (``target`` is 1 for exact samples, whose rows are weighted by ``1 / y``).
+    def _rotate_in(
+        self, slots: IntArray, w: FloatArray, target: FloatArray, rank: IntArray, Rc: FloatArray | None = None
+    ) -> tuple[FloatArray, FloatArray] | None:
+        """Add weighted rows ``(w, target)`` (``w`` as columns, ``(q, m)``) to the square-root
+        information ``(R, r)`` by Givens rotations (``target`` is 1 for exact samples, whose rows
+        are weighted by ``1 / y``).
 
-        Samples of one slot are applied in turn, grouped by their ``rank`` within the slot.
+        Samples of one slot are applied in turn, grouped by their ``rank`` within the slot. With
+        one sample per slot, ``Rc`` may hand in the slots' ``R`` already gathered as columns (it is
+        rotated in place), and the rotated ``(R, r)`` columns are returned; else ``None``.
         """
         q = self.config.q
-        for k in range(int(rank.max(initial=0)) + 1):
-            sel = (rank == k).nonzero()[0] if k or rank.any() else slice(None)
+        groups = int(rank.max(initial=0)) + 1
+        for k in range(groups):
+            sel = (rank == k).nonzero()[0] if groups > 1 else slice(None)
             sl = slots[sel]
-            R = self._R[sl]
-            r = self._r[sl]
-            zz = w[sel].copy()
-            yy = target[sel].copy()
-            for p in range(q):
-                # R's diagonal never vanishes (the ridge floor), so the rotation is defined.
-                a, bz = R[:, p, p], zz[:, p]
-                inv = 1.0 / np.hypot(a, bz)
-                cos = (a * inv)[:, None]
-                sin = (bz * inv)[:, None]
-                Rp = R[:, p, p:]
-                Zp = zz[:, p:]
-                R[:, p, p:], zz[:, p:] = cos * Rp + sin * Zp, cos * Zp - sin * Rp
-                rp = r[:, p]
-                r[:, p], yy = cos[:, 0] * rp + sin[:, 0] * yy, cos[:, 0] * yy - sin[:, 0] * rp
-            self._R[sl] = R
-            self._r[sl] = r
+            if Rc is None or groups > 1:
+                Rc = _columns(self._R.take(sl, axis=0))
+            rc = _columns(self._r.take(sl, axis=0))
+            _rotate_columns(Rc, rc, w[:, sel], target[sel])
+            self._R_rows[sl] = Rc.reshape(q * q, -1).T
+            self._r[sl] = rc.T
+        return (Rc, rc) if groups == 1 else None
+
+    def _distinct(self, slots: IntArray) -> bool:
+        """Whether no slot occurs twice in ``slots`` (a scatter of positions, then a gather: the
+        last write of a repeated slot wins, so an earlier one reads back another position)."""
+        at = np.arange(slots.size)
+        mark = np.empty(self._cap, dtype=np.intp)
+        mark[slots] = at
+        return bool((mark[slots] == at).all())
 
     def _push(
         self,
@@ -867,21 +952,26 @@ class StyleEstimator:
         gh: FloatArray,
         gy: FloatArray,
         gt: FloatArray,
-        order: IntArray,
-        rank: IntArray,
-        first: BoolArray,
+        order: IntArray | None = None,
+        rank: IntArray | None = None,
+        first: BoolArray | None = None,
     ) -> None:
-        """Append samples to the pairs' ring buffers (several per slot kept in call order)."""
+        """Append samples to the pairs' ring buffers (several per slot kept in call order, by the
+        ``order, rank, first`` of :func:`_group_ranks`; ``None``: every slot occurs once)."""
         w = self.config.window
-        pos = (self._buf_pos[gs] + rank) % w
-        self._buf_h[gs, pos] = gh
-        self._buf_y[gs, pos] = gy
-        self._buf_s[gs, pos] = gt
-        so = gs[order]
-        starts = first.nonzero()[0]
-        u = so[starts]
-        count = np.diff(np.append(starts, so.size))
-        self._buf_pos[u] = (self._buf_pos[u] + count) % w
+        pos = self._buf_pos[gs]
+        flat = gs * w + (pos if rank is None else (pos + rank) % w)
+        for buffer, values in zip(self._buffers_flat, (gh, gy, gt), strict=True):
+            buffer[flat] = values
+        if rank is None:
+            u, count = gs, 1
+        else:
+            so = gs[order]
+            starts = first.nonzero()[0]
+            u = so[starts]
+            count = np.diff(starts, append=so.size)
+            pos = self._buf_pos[u]
+        self._buf_pos[u] = (pos + count) % w
         self._buf_n[u] = np.minimum(self._buf_n[u] + count, w)
         self._since[u] += count
 
@@ -1011,8 +1101,17 @@ class StyleEstimator:
             self._above_run[s] = 0  # a fresh fit starts without contradictions
         return ok
 
-    def _solve(self, s: IntArray) -> None:
+    def _solve(
+        self,
+        s: IntArray,
+        Rc: FloatArray | None = None,
+        rc: FloatArray | None = None,
+        old: FloatArray | None = None,
+    ) -> None:
         """Re-solve ``R theta = r`` for the given pairs; update their uncertainty and convergence.
+
+        ``Rc``, ``rc`` and ``old`` (the pairs' ``R``, ``r`` and ``theta`` as columns) may be handed
+        in where the caller gathered them already.
 
         An update leaves an estimate *unchanged* when ``theta`` moved by at most ``converge_tol``
         (relative), or -- for a pair fed noisy samples, whose ``theta`` never stops moving -- when
@@ -1020,40 +1119,52 @@ class StyleEstimator:
         ``converge_rel_se`` (exact pairs keep the first rule alone).
         """
         cfg = self.config
-        R = self._R[s]
-        theta = _solve_upper(R, self._r[s])
+        if Rc is None or rc is None:
+            Rc, rc = _columns(self._R.take(s, axis=0)), _columns(self._r.take(s, axis=0))
+        theta = _back_substitute(Rc, rc)
         noisy = self._noisy[s]
         if noisy.any():
-            theta[noisy] = _nonneg_solve(R[noisy], self._r[s][noisy])
-        old = self._theta[s]
-        change = np.linalg.norm(theta - old, axis=1) / np.maximum(np.linalg.norm(theta, axis=1), 1e-300)
-        z_ref = self._reference_features(s)
-        strength = np.einsum("sq,sq->s", z_ref, theta)  # kappa(reference) / h_ref
-        rel_se = self._kappa_se(R, z_ref) / np.maximum(np.abs(strength), 1e-300)
-        moved = np.abs(strength - np.einsum("sq,sq->s", z_ref, old)) / np.maximum(np.abs(strength), 1e-300)
-        by_error = self._noisy[s] & (moved <= rel_se) & (rel_se <= cfg.converge_rel_se)
-        unchanged = (change <= cfg.converge_tol) | by_error
+            theta[:, noisy] = _nonneg_solve(self._R[s[noisy]], self._r[s[noisy]]).T
+        if old is None:
+            old = _columns(self._theta.take(s, axis=0))
+        step = theta - old
+        change = np.sqrt(_dot_columns(step, step)) / np.maximum(np.sqrt(_dot_columns(theta, theta)), 1e-300)
+        unchanged = change <= cfg.converge_tol
+        if noisy.any():
+            n = noisy.nonzero()[0]
+            z_ref, strength, rel_se = self._kappa_at_reference(s[n], Rc[:, :, n], theta[:, n])
+            moved = np.abs(strength - _dot_columns(z_ref, old[:, n])) / np.maximum(np.abs(strength), 1e-300)
+            unchanged[n] |= (moved <= rel_se) & (rel_se <= cfg.converge_rel_se)
         self._stable[s] = np.where(unchanged, self._stable[s] + 1, 0)
-        self._theta[s] = theta
-        self._rel_se[s] = rel_se
+        self._theta[s] = theta.T
+
+    def _kappa_at_reference(
+        self, s: IntArray, Rc: FloatArray, theta: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The reference features ``z_ref``, ``kappa(reference) / h_ref = z_ref . theta`` and its
+        relative standard error, for pairs ``s`` with ``R`` and ``theta`` given as columns."""
+        z_ref = self._reference_features(s)
+        strength = _dot_columns(z_ref, theta)
+        return z_ref, strength, self._kappa_se(Rc, z_ref) / np.maximum(np.abs(strength), 1e-300)
 
     def _reference_features(self, s: IntArray) -> FloatArray:
-        """Features ``z`` at ``reference_h`` in each pair's units (ones: the pair's own ``h_ref``)."""
+        """Features ``z`` at ``reference_h`` in each pair's units (ones: the pair's own ``h_ref``),
+        as columns ``(q, s)``."""
         if self.config.reference_h is None:
-            return np.ones((s.size, self.config.q))
-        return _powers(self.config.reference_h / self._h_ref[s], self.config.q)
+            return np.ones((self.config.q, s.size))
+        return _power_columns(self.config.reference_h / self._h_ref[s], self.config.q)
 
-    def _kappa_se(self, R: FloatArray, z_ref: FloatArray) -> FloatArray:
+    def _kappa_se(self, Rc: FloatArray, z_ref: FloatArray) -> FloatArray:
         """Standard error of ``kappa(reference) / h_ref = z_ref . theta`` for square-root
-        informations ``R``.
+        informations ``R`` (``Rc``, ``z_ref`` as columns).
 
         Every row of the fit is weighted so that its noise is at most ``envelope_tol /
         noise_sigmas`` (exact samples: rounding, below ``envelope_tol``), hence ``Cov(theta) <=
         (envelope_tol / noise_sigmas)^2 (R^T R)^-1`` and ``se = envelope_tol / noise_sigmas *
         ||R^-T z_ref||``.
         """
-        u = _solve_lower_transposed(R, z_ref)
-        return self.config.envelope_tol / self.config.noise_sigmas * np.sqrt(np.einsum("sq,sq->s", u, u))
+        u = _forward_substitute(Rc, z_ref)
+        return self.config.envelope_tol / self.config.noise_sigmas * np.sqrt(_dot_columns(u, u))
 
     # -- read-out ----------------------------------------------------------------------------
     def alpha(self, slots: ArrayLike) -> FloatArray:
@@ -1077,8 +1188,10 @@ class StyleEstimator:
     def kappa_rel_se(self, slots: ArrayLike) -> FloatArray:
         """Relative standard error of each pair's estimated ``kappa`` at ``reference_h`` (its own
         ``h_ref`` if unset; NaN where not established), as of its last update."""
-        s = np.asarray(slots, dtype=np.intp)
-        return np.where(self._established[s], self._rel_se[s], np.nan)
+        s = np.asarray(slots, dtype=np.intp).reshape(-1)
+        # R and theta change only in an update, so this is the figure as of the last one.
+        _, _, rel_se = self._kappa_at_reference(s, _columns(self._R[s]), _columns(self._theta[s]))
+        return np.where(self._established[s], rel_se, np.nan)
 
     def covariance(self, slots: ArrayLike) -> FloatArray:
         """Bound on the covariance of each pair's ``theta`` (normalised units, ``(s, q, q)``):
