@@ -21,7 +21,7 @@ STUDIES = REPO / "scenarios" / "studies"
 
 def test_the_shipped_capacity_study_plans_what_its_header_says():
     sweep = load_sweep(STUDIES / "capacity.toml")
-    assert len(sweep.entries) == 336 and len(sweep.runs) == 324
+    assert len(sweep.entries) == 360 and len(sweep.runs) == 348
     controllers = {e.params["control.controller"] for e in sweep.entries}
     assert controllers == {"sumo", "sumo-acc", "sumo-cacc", "pcbf", "pcbf-adaptive"}
 
@@ -105,3 +105,22 @@ def test_the_verdict_follows_the_data(tmp_path, flow, collisions, fragments):
     for fragment in fragments:
         assert fragment in verdict
     assert (tmp_path / "capacity.csv").is_file()
+
+
+def test_a_second_nominal_acceleration_is_reported_against_the_subject(tmp_path):
+    """The subject is the braking variant at the largest acceleration cap the study ran; a lower
+    cap gets its own sentence, with its figures."""
+    frame = _frame(5200.0)
+    frame["nominal.accel_mps2"] = [2.5 if c.startswith("pcbf") else None for c in frame["control.controller"]]
+    slow = frame[(frame["control.barrier"] == "braking")].copy()
+    slow["nominal.accel_mps2"] = 1.5
+    slow["throughput_veh_per_h"] -= 400.0
+    slow["run_id"] = slow["run_id"] + "-slow"
+    text = write_capacity_report(pd.concat([frame, slow]), tmp_path, plots=False).read_text()
+    lines = text.splitlines()
+    subject = next(line for line in lines if line.startswith("- **pcbf-adaptive, braking, 0.6 s, accel 2.5"))
+    assert "capacity 5202 veh/h (at the top of the demand ladder: a lower bound)" in subject
+    assert "(above: +4.0 %)" in subject
+    lower = next(line for line in lines if line.startswith("- With the nominal controller's acceleration"))
+    assert "capped at 1.5 m/s²" in lower and "carries 4802 veh/h" in lower and "(-7.7 % against 5202" in lower
+    assert "5002 veh/h: below)" in lower  # 4802 against the baseline's 5002: -4 %

@@ -3,7 +3,8 @@
 Written by ``sumo-pcbf report DIR`` beside the sweep's ``report.md`` when the sweep varies the
 demand and the controller (``scenarios/studies/capacity.toml``). A *variant* is one combination of
 the controller settings that vary (``control.controller``, ``control.barrier``,
-``nominal.time_gap_s``, ``control.braking_ego``). For every variant and penetration
+``nominal.time_gap_s``, ``control.braking_ego``, ``nominal.accel_mps2``). For every variant and
+penetration
 
 - the *capacity* is the largest mean downstream flow over the demand ladder (mean over the seeds
   of ``throughput_veh_per_h`` at each demand level; the level where it is reached is reported);
@@ -31,7 +32,13 @@ from .plotting import pyplot
 
 __all__ = ["VARIANT_KEYS", "capacity_table", "is_capacity_sweep", "write_capacity_report"]
 
-VARIANT_KEYS = ("control.controller", "control.barrier", "nominal.time_gap_s", "control.braking_ego")
+VARIANT_KEYS = (
+    "control.controller",
+    "control.barrier",
+    "nominal.time_gap_s",
+    "control.braking_ego",
+    "nominal.accel_mps2",
+)
 DEMAND_KEY = "demand_veh_per_h"
 PENETRATION_KEY = "control.penetration"
 BASELINE = "sumo"
@@ -56,8 +63,9 @@ def _value(row, key: str) -> Any:
 
 
 def variant_label(variant: tuple) -> str:
-    """``pcbf-adaptive, braking, 0.6 s`` from a variant tuple (unset parts left out)."""
-    controller, barrier, gap, ego = variant
+    """``pcbf-adaptive, braking, 0.6 s`` from a variant tuple in the order of :data:`VARIANT_KEYS`
+    (unset parts, and parts left off the end, left out)."""
+    controller, barrier, gap, ego, accel = (*variant, *[None] * (len(VARIANT_KEYS) - len(variant)))
     parts = [str(controller)]
     if barrier is not None:
         parts.append(str(barrier))
@@ -65,7 +73,13 @@ def variant_label(variant: tuple) -> str:
         parts.append(f"{float(gap):g} s")
     if ego is not None and ego != "emergency":
         parts.append(f"ego {ego}")
+    if accel is not None:
+        parts.append(f"accel {float(accel):g} m/s²")
     return ", ".join(parts)
+
+
+def _baseline_variant() -> tuple:
+    return (BASELINE, *[None] * (len(VARIANT_KEYS) - 1))
 
 
 def capacity_table(frame):
@@ -82,7 +96,7 @@ def capacity_table(frame):
     ]
     is_base = ok["control.controller"] == BASELINE
     ok.loc[is_base, "variant"] = pd.Series(
-        [(BASELINE, None, None, None)] * int(is_base.sum()), index=ok.index[is_base]
+        [_baseline_variant()] * int(is_base.sum()), index=ok.index[is_base]
     )
     ok.loc[is_base, PENETRATION_KEY] = 0.0
     # The baseline's runs are one simulation per demand and seed: count each once.
@@ -132,8 +146,9 @@ def _compare(a: float, b: float) -> str:
     return "above" if a > b else "below"
 
 
-def _verdicts(table) -> list[str]:
-    """The issue's claims, each a sentence computed from the table."""
+def _verdicts(table, top_demand: float) -> list[str]:
+    """The issue's claims, each a sentence computed from the table (``top_demand``: the highest
+    demand of the ladder [veh/h])."""
     base, _ = _cap(table, BASELINE, 0.0)
     pens = sorted(p for p in table["penetration"].unique() if p > 0)
     if not pens or not np.isfinite(base):
@@ -142,21 +157,33 @@ def _verdicts(table) -> list[str]:
     lines = []
     gaps = sorted({v[2] for v in table["variant"] if v[2] is not None})
     short = gaps[0] if gaps else None
-    subject = variant_label(("pcbf-adaptive", "braking", short, None))
+    # The nominal's acceleration cap of the subject: the largest the study ran it with (unset: None).
+    accels = sorted(
+        {
+            v[4]
+            for v in table["variant"]
+            if v[:4] == ("pcbf-adaptive", "braking", short, None) and v[4] is not None
+        }
+    )
+    accel = accels[-1] if accels else None
+    subject = variant_label(("pcbf-adaptive", "braking", short, None, accel))
     cacc = variant_label(("sumo-cacc", None, short, None))
     cap, row = _cap(table, subject, top)
     cacc_cap, _ = _cap(table, cacc, top)
     if row is None:
         return [f"No runs of {subject}: no verdict."]
     safe = row["collisions"] == 0 and row["safe_set_violations"] == 0
+    # Reached at the ladder's top: the flow may still rise with demand, so the figure is a floor.
+    floor = row["at_demand_veh_per_h"] >= top_demand
     lines.append(
-        f"- **{subject}** at penetration {top:g}: capacity {cap:.0f} veh/h against {base:.0f} veh/h of "
+        f"- **{subject}** at penetration {top:g}: capacity {cap:.0f} veh/h"
+        f"{' (at the top of the demand ladder: a lower bound)' if floor else ''} against {base:.0f} veh/h of "
         f"SUMO's drivers ({_compare(cap, base)}: {100 * (cap / base - 1):+.1f} %) and "
         f"{cacc_cap:.0f} veh/h of {cacc} ({_compare(cap, cacc_cap)}); {row['collisions']} collisions and "
         f"{row['safe_set_violations']} safe-set violations over its {row['runs']} runs"
         f"{' (safe)' if safe else ' (NOT safe)'}."
     )
-    dist = variant_label(("pcbf-adaptive", "distance", short, None))
+    dist = variant_label(("pcbf-adaptive", "distance", short, None, accel))
     d_cap, d_row = _cap(table, dist, top)
     if d_row is not None:
         lines.append(
@@ -164,7 +191,7 @@ def _verdicts(table) -> list[str]:
             f"{d_row['safe_set_violations']} safe-set violations, "
             f"{d_row['infeasible_steps']} infeasible steps."
         )
-    strict = variant_label(("pcbf-adaptive", "braking", short, "comfortable"))
+    strict = variant_label(("pcbf-adaptive", "braking", short, "comfortable", accel))
     s_cap, s_row = _cap(table, strict, top)
     if s_row is not None:
         lines.append(
@@ -172,6 +199,16 @@ def _verdicts(table) -> list[str]:
             f"limit) carries {s_cap:.0f} veh/h against {cap:.0f} veh/h with emergency braking allowed "
             f"({100 * (s_cap / cap - 1):+.1f} %)."
         )
+    for lower in accels[:-1]:
+        other = variant_label(("pcbf-adaptive", "braking", short, None, lower))
+        a_cap, a_row = _cap(table, other, top)
+        if a_row is not None:
+            lines.append(
+                f"- With the nominal controller's acceleration capped at {float(lower):g} m/s² "
+                f"(**{other}**) it carries {a_cap:.0f} veh/h ({100 * (a_cap / cap - 1):+.1f} % against "
+                f"{cap:.0f} veh/h; against SUMO's drivers' {base:.0f} veh/h: {_compare(a_cap, base)}), "
+                f"{a_row['collisions']} collisions, {a_row['safe_set_violations']} safe-set violations."
+            )
     return lines
 
 
@@ -192,7 +229,7 @@ def _markdown(frame, table, plots: list[str]) -> str:
         "",
         "## Verdicts",
         "",
-        *_verdicts(table),
+        *_verdicts(table, max(demands)),
         "",
         "## Capacity against penetration [veh/h]",
         "",
@@ -295,7 +332,7 @@ def _colour(plt, k: int):
 
 def _row_variant(row) -> tuple:
     if row.get("control.controller") == BASELINE:
-        return (BASELINE, None, None, None)
+        return _baseline_variant()
     return tuple(_value(row, k) for k in VARIANT_KEYS)
 
 
