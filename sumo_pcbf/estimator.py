@@ -404,15 +404,18 @@ def _power_columns(ratio: FloatArray, q: int) -> FloatArray:
 
 
 def _powers(ratio: FloatArray, q: int) -> FloatArray:
-    """``[r, r^3, ..., r^(2q-1)]`` along a new last axis."""
-    return np.moveaxis(_power_columns(ratio, q), 0, -1)
+    """``[r, r^3, ..., r^(2q-1)]`` along a new last axis (C-contiguous: einsum sums a contiguous
+    and a strided operand in different orders, and its callers' results would move in the last
+    bits)."""
+    return np.ascontiguousarray(np.moveaxis(_power_columns(ratio, q), 0, -1))
 
 
 # -- small systems, one vector operation per matrix entry -----------------------------------------
 # Every pair holds a q x q system (q <= 6). Stacked as (n, q, q), numpy's batched routines and
 # einsum cost several microseconds a call whatever n, and a column of a stack is a strided view;
 # as contiguous columns (q, q, n) the substitutions and rotations below are a few dozen vector
-# operations over all pairs, with the same arithmetic in the same order.
+# operations over all pairs. The products are the same; sums of three or more terms are taken in
+# order, where einsum may pair them otherwise, so they can differ from it in the last bit.
 
 
 def _columns(a: FloatArray) -> FloatArray:
@@ -1188,10 +1191,13 @@ class StyleEstimator:
     def kappa_rel_se(self, slots: ArrayLike) -> FloatArray:
         """Relative standard error of each pair's estimated ``kappa`` at ``reference_h`` (its own
         ``h_ref`` if unset; NaN where not established), as of its last update."""
-        s = np.asarray(slots, dtype=np.intp).reshape(-1)
-        # R and theta change only in an update, so this is the figure as of the last one.
-        _, _, rel_se = self._kappa_at_reference(s, _columns(self._R[s]), _columns(self._theta[s]))
-        return np.where(self._established[s], rel_se, np.nan)
+        slots = np.asarray(slots, dtype=np.intp)
+        s = slots.reshape(-1)
+        # R and theta change only in an update, so this is the figure as of the last one. A slot
+        # without data (h_ref 0) has none; its NaN is masked below.
+        with np.errstate(divide="ignore", invalid="ignore"):
+            _, _, rel_se = self._kappa_at_reference(s, _columns(self._R[s]), _columns(self._theta[s]))
+        return np.where(self._established[s], rel_se, np.nan).reshape(slots.shape)
 
     def covariance(self, slots: ArrayLike) -> FloatArray:
         """Bound on the covariance of each pair's ``theta`` (normalised units, ``(s, q, q)``):

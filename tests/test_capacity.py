@@ -93,7 +93,8 @@ def test_capacity_is_the_largest_mean_flow_over_the_ladder():
     ("flow", "collisions", "fragments"),
     [
         (5200.0, 0, ["(above: +4.0 %)", "(safe)"]),
-        (4800.0, 0, ["(below: -4.0 %)", "(above)"]),
+        (4800.0, 0, ["(below, at the ladder's top: -4.0 %)", "(above)", "a lower bound"]),
+        (3800.0, 0, ["capacity 3902 veh/h against", "(below: -22.0 %)", "(below)"]),
         (5050.0, 2, ["(equal within 2 %", "8 collisions", "(NOT safe)"]),
     ],
 )
@@ -123,4 +124,6 @@ def test_a_second_nominal_acceleration_is_reported_against_the_subject(tmp_path)
     assert "(above: +4.0 %)" in subject
     lower = next(line for line in lines if line.startswith("- With the nominal controller's acceleration"))
     assert "capped at 1.5 m/s²" in lower and "carries 4802 veh/h" in lower and "(-7.7 % against 5202" in lower
-    assert "5002 veh/h: below)" in lower  # 4802 against the baseline's 5002: -4 %
+    # 4802 against the baseline's 5002: -4 %, but reached at the ladder's top (a lower bound)
+    assert "carries 4802 veh/h (at the top of the demand ladder: a lower bound)" in lower
+    assert "5002 veh/h: below, at the ladder's top)" in lower

@@ -146,6 +146,31 @@ def _compare(a: float, b: float) -> str:
     return "above" if a > b else "below"
 
 
+def _figure(cap: float, row, top_demand: float) -> str:
+    """A capacity as text; one reached at the ladder's top demand is marked a lower bound (the
+    flow may still rise with demand)."""
+    bound = (
+        " (at the top of the demand ladder: a lower bound)"
+        if row["at_demand_veh_per_h"] >= top_demand
+        else ""
+    )
+    return f"{cap:.0f} veh/h{bound}"
+
+
+def _compare_bound(a: float, a_row, b: float, top_demand: float) -> str:
+    """:func:`_compare` of capacity ``a`` against ``b``; only "above" is final for a lower bound."""
+    verdict = _compare(a, b)
+    if verdict != "above" and a_row["at_demand_veh_per_h"] >= top_demand:
+        return f"{verdict}, at the ladder's top"
+    return verdict
+
+
+def _subject_accels(table, short) -> list:
+    """The nominal acceleration caps the study ran the braking subject with (sorted; may be empty)."""
+    key = ("pcbf-adaptive", "braking", short, None)
+    return sorted({v[4] for v in table["variant"] if v[:4] == key and v[4] is not None})
+
+
 def _verdicts(table, top_demand: float) -> list[str]:
     """The issue's claims, each a sentence computed from the table (``top_demand``: the highest
     demand of the ladder [veh/h])."""
@@ -154,17 +179,10 @@ def _verdicts(table, top_demand: float) -> list[str]:
     if not pens or not np.isfinite(base):
         return ["The study has no baseline or no automated penetration: no verdict."]
     top = pens[-1]
-    lines = []
     gaps = sorted({v[2] for v in table["variant"] if v[2] is not None})
     short = gaps[0] if gaps else None
-    # The nominal's acceleration cap of the subject: the largest the study ran it with (unset: None).
-    accels = sorted(
-        {
-            v[4]
-            for v in table["variant"]
-            if v[:4] == ("pcbf-adaptive", "braking", short, None) and v[4] is not None
-        }
-    )
+    # The subject runs at the largest acceleration cap of the study (None: the cap is not varied).
+    accels = _subject_accels(table, short)
     accel = accels[-1] if accels else None
     subject = variant_label(("pcbf-adaptive", "braking", short, None, accel))
     cacc = variant_label(("sumo-cacc", None, short, None))
@@ -173,40 +191,46 @@ def _verdicts(table, top_demand: float) -> list[str]:
     if row is None:
         return [f"No runs of {subject}: no verdict."]
     safe = row["collisions"] == 0 and row["safe_set_violations"] == 0
-    # Reached at the ladder's top: the flow may still rise with demand, so the figure is a floor.
-    floor = row["at_demand_veh_per_h"] >= top_demand
-    lines.append(
-        f"- **{subject}** at penetration {top:g}: capacity {cap:.0f} veh/h"
-        f"{' (at the top of the demand ladder: a lower bound)' if floor else ''} against {base:.0f} veh/h of "
-        f"SUMO's drivers ({_compare(cap, base)}: {100 * (cap / base - 1):+.1f} %) and "
-        f"{cacc_cap:.0f} veh/h of {cacc} ({_compare(cap, cacc_cap)}); {row['collisions']} collisions and "
+    lines = [
+        f"- **{subject}** at penetration {top:g}: capacity {_figure(cap, row, top_demand)} against "
+        f"{base:.0f} veh/h of SUMO's drivers ({_compare_bound(cap, row, base, top_demand)}: "
+        f"{100 * (cap / base - 1):+.1f} %) and {cacc_cap:.0f} veh/h of {cacc} "
+        f"({_compare_bound(cap, row, cacc_cap, top_demand)}); {row['collisions']} collisions and "
         f"{row['safe_set_violations']} safe-set violations over its {row['runs']} runs"
         f"{' (safe)' if safe else ' (NOT safe)'}."
-    )
-    dist = variant_label(("pcbf-adaptive", "distance", short, None, accel))
-    d_cap, d_row = _cap(table, dist, top)
+    ]
+    return lines + _side_verdicts(table, top, top_demand, short, accels, (cap, row, base))
+
+
+def _side_verdicts(table, top: float, top_demand: float, short, accels: list, subject: tuple) -> list[str]:
+    """The variants set beside the subject: the distance barrier, the stricter braking assumption
+    and the subject at lower acceleration caps (``subject``: its capacity, row and the baseline's)."""
+    cap, row, base = subject
+    accel = accels[-1] if accels else None
+    lines = []
+    d_cap, d_row = _cap(table, variant_label(("pcbf-adaptive", "distance", short, None, accel)), top)
     if d_row is not None:
         lines.append(
-            f"- **{dist}** beside it: capacity {d_cap:.0f} veh/h, {d_row['collisions']} collisions, "
-            f"{d_row['safe_set_violations']} safe-set violations, "
+            f"- **{d_row['label']}** beside it: capacity {_figure(d_cap, d_row, top_demand)}, "
+            f"{d_row['collisions']} collisions, {d_row['safe_set_violations']} safe-set violations, "
             f"{d_row['infeasible_steps']} infeasible steps."
         )
-    strict = variant_label(("pcbf-adaptive", "braking", short, "comfortable", accel))
-    s_cap, s_row = _cap(table, strict, top)
+    s_cap, s_row = _cap(table, variant_label(("pcbf-adaptive", "braking", short, "comfortable", accel)), top)
     if s_row is not None:
         lines.append(
-            f"- The stricter assumption (**{strict}**: the ego never brakes harder than its comfortable "
-            f"limit) carries {s_cap:.0f} veh/h against {cap:.0f} veh/h with emergency braking allowed "
+            f"- The stricter assumption (**{s_row['label']}**: the ego never brakes harder than its "
+            f"comfortable limit) carries {_figure(s_cap, s_row, top_demand)} against "
+            f"{_figure(cap, row, top_demand)} with emergency braking allowed "
             f"({100 * (s_cap / cap - 1):+.1f} %)."
         )
     for lower in accels[:-1]:
-        other = variant_label(("pcbf-adaptive", "braking", short, None, lower))
-        a_cap, a_row = _cap(table, other, top)
+        a_cap, a_row = _cap(table, variant_label(("pcbf-adaptive", "braking", short, None, lower)), top)
         if a_row is not None:
             lines.append(
                 f"- With the nominal controller's acceleration capped at {float(lower):g} m/s² "
-                f"(**{other}**) it carries {a_cap:.0f} veh/h ({100 * (a_cap / cap - 1):+.1f} % against "
-                f"{cap:.0f} veh/h; against SUMO's drivers' {base:.0f} veh/h: {_compare(a_cap, base)}), "
+                f"(**{a_row['label']}**) it carries {_figure(a_cap, a_row, top_demand)} "
+                f"({100 * (a_cap / cap - 1):+.1f} % against {cap:.0f} veh/h; against SUMO's drivers' "
+                f"{base:.0f} veh/h: {_compare_bound(a_cap, a_row, base, top_demand)}), "
                 f"{a_row['collisions']} collisions, {a_row['safe_set_violations']} safe-set violations."
             )
     return lines
