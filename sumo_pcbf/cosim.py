@@ -231,6 +231,7 @@ class _Registry:
     FIELDS = (
         ("designated", bool, False),
         ("controlled", bool, False),
+        ("adapts", bool, True),  # pcbf-adaptive: whether its style follows the adaptive rule
         ("style", np.intp, -1),
         ("length", np.float64, 5.0),
         ("width", np.float64, 1.8),
@@ -477,6 +478,8 @@ class PcbfController:
         self.style_alpha = pad_alphas(alphas, q=self.q)
         self.style_cdf = np.cumsum(probs) / np.sum(probs)
         self.table_rule = None
+        # adaptive.vehicles: only these adapt; the others keep their style (empty: all adapt).
+        self.adaptive_ids = frozenset(scenario.adaptive.vehicles)
         if self.adaptive:
             ad = scenario.adaptive
             self.table_rule = StyleTable(
@@ -650,6 +653,7 @@ class PcbfController:
             )
             reg.designated[u] = (eligible and a < pen) or pinned is not None
             reg.controlled[u] = reg.designated[u] and self.takeover
+            reg.adapts[u] = not self.adaptive_ids or vid in self.adaptive_ids
             if pinned is not None:
                 reg.style[u] = pinned
             else:
@@ -719,8 +723,9 @@ class PcbfController:
         alpha[controlled] = self.style_alpha[reg.style[uid[controlled]]]
         primary = self._primary_partner(pairs, n)
         partner_alpha = None
-        if self.adaptive and self.estimate and (controlled & (primary >= 0)).any():
-            egos = (controlled & (primary >= 0)).nonzero()[0]
+        adapting = controlled & (primary >= 0) & reg.adapts[uid]
+        if self.adaptive and self.estimate and adapting.any():
+            egos = adapting.nonzero()[0]
             slots = self.estimator.slots(uid[egos], uid[primary[egos]])
             conv = self.estimator.converged(slots)
             # Negotiating without a converged estimate: the table's default (the most

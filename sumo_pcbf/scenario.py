@@ -25,7 +25,7 @@ defaults, units and meaning)::
     [observation]      position_noise_m, speed_noise_mps, latency_s, dropout, margin_sigmas,
                        smoothing_s (what controlled vehicles perceive of others; default exact)
     [disturbance]      rate_per_vehicle_hour, decel_mps2, duration_s (a brake test; default none)
-    [adaptive]         reference_gap_m, default, response, pairwise_row
+    [adaptive]         reference_gap_m, default, response, pairwise_row, vehicles
     [output]           trajectories, trajectory_every, sumo_outputs
 
 :func:`load_scenario` reads a file, applies ``--set dotted.key=VALUE`` overrides
@@ -400,12 +400,16 @@ class AdaptiveConfig:
         default: The ego's style before an estimate converges (``""``: the most conservative).
         response: Neighbour's style -> ego's answer (missing ones: the mirror rule).
         pairwise_row: Whether the paper's pairwise safety row is added to the filter.
+        vehicles: Ids of the vehicles that adapt (empty: every controlled vehicle); the others
+            keep their style (``control.vehicle_styles`` or drawn), as the paper's prediction
+            object keeps its P-CBF while the ego adapts to it.
     """
 
     reference_gap_m: float
     default: str
     response: dict[str, str]
     pairwise_row: bool
+    vehicles: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -963,6 +967,7 @@ _SCHEMA = _Table(
                 "default": _Key(_string(), ""),
                 "response": _MapOf(_Key(_string(nonempty=True)), what="style"),
                 "pairwise_row": _Key(_boolean, False),
+                "vehicles": _Key(_name_list("vehicle id"), ()),
             }
         ),
         "output": _Table(

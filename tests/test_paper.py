@@ -243,8 +243,8 @@ def test_noise_experiment_reports_every_level_on_true_states(quick):
 
 @pytest.mark.sumo
 def test_the_pairwise_row_keeps_both_vehicles_safe_while_they_adapt(quick):
-    """The paper's theorem: with the pairwise condition as a row, the two adapting cars stay in the
-    safe set on true states, and the row is really applied."""
+    """The paper's theorem: with the pairwise condition as a row, the ego and the merger it adapts
+    to stay in the safe set on true states, and the row is really applied."""
     pw = quick[1]["loop"]["pairwise"]
     assert pw["runs"] and pw["row_steps"] > 0
     assert pw["collisions"] == 0 and pw["violating_steps"] == 0 and pw["min_h_controlled_m2"] >= 0
@@ -254,7 +254,8 @@ def test_the_pairwise_row_keeps_both_vehicles_safe_while_they_adapt(quick):
 
 @pytest.mark.sumo
 def test_report_sentences_follow_the_data(quick, tmp_path):
-    """Altered figures give altered sentences: the loop distribution, the noise table, the safety line."""
+    """Altered figures give altered sentences: the loop distribution, the noise table, the safety
+    line, who adapts in the loop."""
     import copy
 
     from sumo_pcbf.experiments.paper_report import write_report
@@ -266,8 +267,37 @@ def test_report_sentences_follow_the_data(quick, tmp_path):
     altered["loop"]["distribution"]["slower_share"] = 0.777
     altered["noise"]["levels"][1]["classification_accuracy"] = 0.123
     altered["prediction"]["safety"]["violating_steps"] = 7
+    altered["loop"]["adapting"] = []
     (tmp_path / "b").mkdir()
     report = write_report(altered, tmp_path / "b").read_text()
     assert "slower in 78 %" in report and "slower in 78 %" not in base
     assert "| 12 % |" in report and "| 12 % |" not in base
     assert "7 steps had `h < 0`" in report and "stayed non-negative" in base
+    assert "The merger keeps its style throughout" in base and "The merger adapts too" in report
+
+
+@pytest.mark.sumo
+@pytest.mark.parametrize("adapting", ["ego", "merger"])
+def test_only_the_listed_vehicles_adapt(adapting):
+    """``adaptive.vehicles``: the listed vehicle may change style, the other keeps its own all run
+    (the paper's prediction object runs a fixed P-CBF while the ego adapts to it)."""
+    from sumo_pcbf import runner
+
+    path = paper_runner.scenario_path("in_the_loop.toml")
+    seen: dict[str, set[float]] = {"ego": set(), "merger": set()}
+
+    def record(rec):
+        for vid in seen:
+            if vid in rec.ids:
+                seen[vid].add(float(rec.alpha[rec.ids.index(vid), 0]))
+
+    runner.run(
+        path,
+        overrides=[f'adaptive.vehicles=["{adapting}"]', "output.trajectories=false"],
+        on_step=record,
+        stop_when=lambda rec: rec.time_s >= 14.0,
+    )
+    fixed = "merger" if adapting == "ego" else "ego"
+    assert seen[fixed] == {0.2}  # conservative throughout
+    if adapting == "ego":  # the ego answers the conservative merger with the aggressive style
+        assert seen["ego"] == {0.2, 0.5}

@@ -399,6 +399,8 @@ BAD_CASES = [
     ),
     ("response = {}  ", 'response = { aggressive = "calm" }  ', "adaptive.response.aggressive", "'calm'"),
     ("pairwise_row = false", 'pairwise_row = "yes"', "adaptive.pairwise_row", "expected true or false"),
+    ("vehicles = []  ", 'vehicles = "ego"  ', "adaptive.vehicles", "expected a list of vehicle ids"),
+    ("vehicles = []  ", 'vehicles = ["ego", "ego"]  ', "adaptive.vehicles[1]", "listed twice"),
     ("trajectory_every = 1", "trajectory_every = 0", "output.trajectory_every", "must be >= 1, got 0"),
     ("trajectory_every = 1", "trajectory_every = 2.0", "output.trajectory_every", "expected an integer"),
     ('name = "onramp"', "name = 3", "name", "expected a string, got 3"),

@@ -205,7 +205,7 @@ def evaluate_claims(results: dict[str, Any]) -> list[dict[str, Any]]:
             ok = pw["collisions"] == 0 and pw["violating_steps"] == 0 and pw["row_steps"] > 0
             claims.append(
                 _claim(
-                    "Pairwise condition keeps both adapting vehicles safe",
+                    "Pairwise condition keeps both vehicles safe while the ego adapts",
                     "theorem",
                     f"{len(pw['runs'])} runs with the pairwise row: {pw['collisions']} collisions, "
                     f"{pw['violating_steps']} steps with h < 0, min h "

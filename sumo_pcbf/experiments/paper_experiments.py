@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from .paper_runner import (
+    _adapting,
     _execute,
     _safety_total,
     _styles,
@@ -584,7 +585,7 @@ def _loop_run(res: dict[str, Any]) -> dict[str, Any]:
         "ego_estimate_of_merger": conv[0]["alpha"] if conv else (est[-1]["alpha"] if est else None),
         "merger_true_alpha": conv[0]["true_alpha"] if conv else None,
         "estimate_updates": len(est),
-        # The merger's own estimate of the ego (it adapts too): a converged one changes its style.
+        # The merger's own estimate of the ego: it acts on it only if adaptive.vehicles lists it.
         "merger_estimate_converged_s": back_conv[0]["time_s"] if back_conv else None,
         "merger_estimate_of_ego": back_conv[0]["alpha"] if back_conv else None,
         "ego_true_alpha_then": back_conv[0]["true_alpha"] if back_conv else None,
@@ -746,6 +747,7 @@ def experiment_loop(
         "scenario": "in_the_loop.toml",
         "ego_start_m": LOOP_EGO_START_M,
         "styles": _styles(scenario_path("in_the_loop.toml")),
+        "adapting": _adapting(scenario_path("in_the_loop.toml")),
         "start_ranges": {
             "ego_pos_m": list(LOOP_EGO_POS_M),
             "speed_mps": list(LOOP_SPEED_MPS),

@@ -399,9 +399,10 @@ def _loop_section(doc: dict[str, Any], lp: dict[str, Any]) -> list[str]:
         "point) watches. *With prediction* (`pcbf-adaptive`): the ego estimates the merger's style, "
         "classifies it as conservative and answers with the aggressive style "
         f"{_alpha(st.get('aggressive'))} (the mirror rule); before that it uses the conservative "
-        "default. *Without prediction* (`--set estimator.enabled=false`): both keep the "
-        "conservative style. Times are from t = 0 (all depart at 0) to the front bumper passing "
-        "x = 300 m; the task ends when the last of the two has passed."
+        f"default. {_adapting_sentence(lp.get('adapting'))}*Without prediction* "
+        "(`--set estimator.enabled=false`): both keep the conservative style. Times are from "
+        "t = 0 (all depart at 0) to the front bumper passing x = 300 m; the task ends when the "
+        "last of the two has passed."
     )
     add("")
     r, wo, wi = lp["result"], lp["without"], lp["with"]
@@ -564,6 +565,22 @@ def _loop_distribution(lp: dict[str, Any]) -> list[str]:
     )
     out.append("")
     return out
+
+
+def _adapting_sentence(adapting: list[str] | None) -> str:
+    """Who adapts in the in-the-loop runs, from the scenario's ``adaptive.vehicles``."""
+    if adapting is None:
+        return ""
+    listed = ", ".join(f'"{v}"' for v in adapting)
+    if "merger" not in adapting and adapting:
+        return (
+            f"The merger keeps its style throughout (`adaptive.vehicles = [{listed}]`: the paper's "
+            "prediction object runs a fixed P-CBF). "
+        )
+    return (
+        f"The merger adapts too (`adaptive.vehicles = [{listed}]`): it answers its own converged "
+        "estimate of the ego by the same rule. "
+    )
 
 
 def _pairwise_section(pw: dict[str, Any]) -> list[str]:

@@ -423,6 +423,13 @@ def _styles(scenario_file: Path) -> dict[str, list[float]]:
     return {st.name: [float(a) for a in st.alpha] for st in load_scenario(scenario_file).control.styles}
 
 
+def _adapting(scenario_file: Path) -> list[str]:
+    """``adaptive.vehicles`` of a scenario: the ids that adapt (``[]``: every controlled vehicle)."""
+    from ..scenario import load_scenario
+
+    return list(load_scenario(scenario_file).adaptive.vehicles)
+
+
 def _yardstick(scenario_file: Path) -> dict[str, float]:
     from ..scenario import load_scenario
 
