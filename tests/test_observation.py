@@ -154,6 +154,28 @@ def test_noisy_estimates_converge_and_their_uncertainty_covers_the_error(noise):
         assert abs(err) <= 3.0 * rel_se + 1e-12, (noise, seed, err, rel_se)
 
 
+@settings(max_examples=12, deadline=None)
+@given(
+    log_noise=st.floats(-3.0, float(np.log10(0.05))),
+    linear=st.floats(0.2, 0.8),
+    cubic=st.one_of(st.just(0.0), st.floats(1e-6, 2e-4)),
+    seed=st.integers(0, 10_000),
+)
+def test_the_reported_uncertainty_covers_the_error_over_noise_levels_and_styles(
+    log_noise, linear, cubic, seed
+):
+    """Followers of linear and two-term styles, observed at 1e-3 to 0.05 m and m/s: a converged
+    estimate's error of kappa(h_ref) is within its stated confidence (three standard errors).
+
+    Not at 0.1 m and m/s: there, in 3 of 24 random trials (linear styles 0.23 to 0.78), the
+    estimate came out 0.2-2.7 % low against a standard error 11-90 times smaller (README, "What
+    is not solved yet").
+    """
+    converged, err, rel_se = _estimate([linear, cubic], 10.0**log_noise, seed)
+    if converged:
+        assert abs(err) <= 3.0 * rel_se + 1e-12, (err, rel_se)
+
+
 def test_lost_messages_only_delay_the_estimate():
     """A sample needs every speed of its gate window: with 10 % of the messages lost fewer samples
     are usable, and the estimates still converge, to within 1 % of kappa."""
@@ -167,10 +189,18 @@ def test_exact_observations_keep_exact_recovery():
     assert converged and abs(err) < 1e-10 and rel_se < 1e-6
 
 
-def test_a_mismatched_radius_degrades_the_estimate_without_a_false_certainty():
-    """The target keeps 5.5 m where the observer assumes 5 m: with noise the estimate is off by
-    what the radius moves kappa, and either it does not converge or it still names the style."""
-    trace = following_scenario([0.5], dt=DT, steps=600, r_safe=5.5, a_min=LIMITS[0], a_max=LIMITS[1])
+@pytest.mark.parametrize(
+    "target_radius",
+    [5.5, R_SAFE + 0.25],
+    ids=["another R_safe (5.5 m)", "R_safe plus a 0.25 m margin of its own"],
+)
+def test_a_mismatched_radius_degrades_the_estimate_without_a_false_certainty(target_radius):
+    """The target keeps a larger radius than the 5 m the observer assumes (another R_safe, or a
+    controller margin on top): with noise the estimate is off by what the radius moves kappa, and
+    either it does not converge or it still names the style."""
+    trace = following_scenario(
+        [0.5], dt=DT, steps=600, r_safe=target_radius, a_min=LIMITS[0], a_max=LIMITS[1]
+    )
     est = StyleEstimator(EstimatorConfig(q=3))
     slot = est.slots([1], [0])
     for _, s, unusable in observed_samples(trace, 0, 1, R_SAFE, LIMITS, 0.05, 0.05, 0.0, 3, seed=0):

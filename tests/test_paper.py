@@ -236,15 +236,23 @@ def test_noise_experiment_reports_every_level_on_true_states(quick):
         assert e["safety"]["min_h_controlled_m2"] >= 0
     exact, noisy = nz["levels"]
     assert exact["converged_fraction"] == 1.0 and exact["classification_accuracy"] == 1.0
+    assert exact["split_accuracy"] == 1.0  # exact estimates fall on their true side of the split
     assert exact["rmse_mean"] <= P.PAPER["rmse_mean"]
     # Noise costs accuracy but the adaptive rule still answers right.
     assert noisy["rmse_mean"] > exact["rmse_mean"] and noisy["classification_accuracy"] >= 2 / 3
+    # The split lies between the trials: some are bolder, some more timid than it.
+    from sumo_pcbf.experiments.paper_noise import adaptive_rule
+
+    rule = adaptive_rule()
+    trials = quick[1]["prediction"]["trials"]
+    kappas = rule.aggressiveness([t["true_alpha"] for t in trials])
+    assert (kappas < nz["split_kappa"]).any() and (kappas > nz["split_kappa"]).any()
 
 
 @pytest.mark.sumo
 def test_the_pairwise_row_keeps_both_vehicles_safe_while_they_adapt(quick):
-    """The paper's theorem: with the pairwise condition as a row, the ego and the merger it adapts
-    to stay in the safe set on true states, and the row is really applied."""
+    """The paper's theorem: with the pairwise condition as a row, the two adapting cars stay in the
+    safe set on true states, and the row is really applied."""
     pw = quick[1]["loop"]["pairwise"]
     assert pw["runs"] and pw["row_steps"] > 0
     assert pw["collisions"] == 0 and pw["violating_steps"] == 0 and pw["min_h_controlled_m2"] >= 0
@@ -301,3 +309,26 @@ def test_only_the_listed_vehicles_adapt(adapting):
     assert seen[fixed] == {0.2}  # conservative throughout
     if adapting == "ego":  # the ego answers the conservative merger with the aggressive style
         assert seen["ego"] == {0.2, 0.5}
+
+
+def test_the_committed_suite_meets_the_noise_and_exactness_targets():
+    """``docs/paper/paper.json`` (what the README and the report quote) meets the targets: at zero
+    noise the paper's RMSE and 10 elapsed steps (median), at 0.05 m / 0.05 m/s at least 90 % of the
+    30 trials converged, 95 % answered right and on the right side of the split, the in-the-loop
+    merge order kept in at least 90 % of the starts; no collision and h >= 0 on true states."""
+    from pathlib import Path
+
+    doc = json.loads((Path(__file__).resolve().parents[1] / "docs" / "paper" / "paper.json").read_text())
+    paper, pred = doc["paper"], doc["prediction"]
+    assert pred["rmse"]["mean"] <= paper["rmse_mean"]
+    assert pred["elapsed_steps"]["median"] <= paper["converge_steps"]
+    head = doc["noise"]["headline"]
+    assert (head["position_noise_m"], head["speed_noise_mps"], head["trials"]) == (0.05, 0.05, 30)
+    assert head["converged_fraction"] >= 0.9
+    assert head["classification_accuracy"] >= 0.95 and head["split_accuracy"] >= 0.95
+    dist = doc["loop"]["distribution"]
+    assert dist["noise_runs"] >= 20 and dist["noise_same_order_share"] >= 0.9
+    for name in doc["experiments"]:
+        safety = doc[name]["safety"]
+        assert safety["collisions"] == 0 and safety["violating_steps"] == 0, name
+    assert all(c["holds"] for c in doc["claims"] if c["paper"] == "(not in the paper)")

@@ -113,7 +113,9 @@ def evaluate_claims(results: dict[str, Any]) -> list[dict[str, Any]]:
                 + "; flips "
                 + ", ".join(f"{f['from']:g}->{f['to']:g}" for f in flips),
                 "front" in orders and "behind" in orders,
-                "at gamma equal to the merger's (0.2) from a symmetric start both yield: deadlock"
+                "deadlock (both yield) at gamma = "
+                + ", ".join(f"{r['gamma']:g}" for r in c["linear"] if r["order"] == "deadlock")
+                + f", from a symmetric start (the merger's gamma: {c['merger_alpha'][0]:g})"
                 if "deadlock" in orders
                 else "",
             )
@@ -126,7 +128,12 @@ def evaluate_claims(results: dict[str, Any]) -> list[dict[str, Any]]:
                 "Order alone (h vs h^3) changes little",
                 "too minor to tell",
                 f"h^3 (same kappa at the reference gap) changes the merge order at gamma = {changed_g}; "
-                f"{len(eff) - len(changed)}/{len(eff)} gammas keep it; in SI units gamma*h^3 never yields",
+                f"{len(eff) - len(changed)}/{len(eff)} gammas keep it; in SI units gamma*h^3 "
+                + (
+                    "never yields"
+                    if {r["order"] for r in c["cubic_si"]} == {"front"}
+                    else ", ".join(f"{r['gamma']:g} {r['order']}" for r in c["cubic_si"])
+                ),
                 not changed,
                 "h^3 is far stronger than h beyond the reference gap and weaker inside it, so near the "
                 "flip point the order alone changes who merges first",
@@ -205,7 +212,7 @@ def evaluate_claims(results: dict[str, Any]) -> list[dict[str, Any]]:
             ok = pw["collisions"] == 0 and pw["violating_steps"] == 0 and pw["row_steps"] > 0
             claims.append(
                 _claim(
-                    "Pairwise condition keeps both vehicles safe while the ego adapts",
+                    "Pairwise condition keeps both adapting vehicles safe",
                     "theorem",
                     f"{len(pw['runs'])} runs with the pairwise row: {pw['collisions']} collisions, "
                     f"{pw['violating_steps']} steps with h < 0, min h "
@@ -234,10 +241,15 @@ def evaluate_claims(results: dict[str, Any]) -> list[dict[str, Any]]:
                 "Style prediction at 0.05 m / 0.05 m/s noise",
                 "(not in the paper)",
                 f"{h['trials']} trials: {_pct(h['converged_fraction'])} converge, the adaptive rule "
-                f"answers right in {_pct(h['classification_accuracy'])}; RMSE mean "
-                f"{_fmt(h['rmse_mean'], '.2e')}, median |kappa error| {_fmt(h['kappa_error_median'], '.3f')}",
-                (h["converged_fraction"] or 0) >= 0.9 and (h["classification_accuracy"] or 0) >= 0.95,
-                "targets: at least 90 % converge and 95 % answered right",
+                f"answers right in {_pct(h['classification_accuracy'])}, "
+                f"{_pct(h.get('split_accuracy'))} on the right side of the trials' middle kappa; "
+                f"RMSE mean {_fmt(h['rmse_mean'], '.2e')}, median |kappa error| "
+                f"{_fmt(h['kappa_error_median'], '.3f')}",
+                (h["converged_fraction"] or 0) >= 0.9
+                and (h["classification_accuracy"] or 0) >= 0.95
+                and (h.get("split_accuracy") or 0) >= 0.95,
+                "targets: at least 90 % converge, 95 % answered right and 95 % on the right side (the "
+                "rule's answer is the same for every trial; the middle kappa splits them in halves)",
             )
         )
     safety = [results[k]["safety"] for k in EXPERIMENTS if k in results]

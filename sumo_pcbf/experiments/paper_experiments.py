@@ -45,7 +45,7 @@ LOOP_START_SEED = 20240602
 LOOP_EGO_POS_M = (14.0, 24.0)  # the ego's departPos range [m]
 LOOP_SPEED_MPS = (14.0, 16.0)  # the ego's and the merger's departSpeed range [m/s]
 LOOP_NOISE = 0.05  # [m, m/s] the in-the-loop runs with prediction are repeated at this noise
-LOOP_PAIRWISE_STARTS = 3  # the first random starts are repeated with adaptive.pairwise_row = true
+LOOP_PAIRWISE_STARTS = 2  # first random starts repeated with both cars adapting, without and with the row
 BAND_PP = 5.0
 """[percentage points] a reduction matches the paper's within this band."""
 LOOP_ABLATIONS = (  # (label, ego start, estimator overrides): why the paper scenarios' settings
@@ -490,7 +490,7 @@ def _loop_spec(
     variant: str = "",
 ) -> dict[str, Any]:
     """One in-the-loop case: ``start`` is the ego's departPos [m] or a :func:`loop_starts` entry;
-    ``variant`` tags the repeated runs (``"noise"``, ``"pairwise"``)."""
+    ``variant`` tags the repeated runs (``"noise"``, ``"both"``, ``"pairwise"``)."""
     path = scenario_path("in_the_loop.toml")
     alphas = list(_styles(path).values())
     if isinstance(start, dict):
@@ -528,7 +528,8 @@ def loop_specs(
 ) -> list[dict[str, Any]]:
     """The scenario's own start without and with prediction; every random start without and with
     prediction, and with prediction at ``noise``; the first ``pairwise`` random starts with
-    prediction and the pairwise row; then the ablation runs (with prediction)."""
+    prediction and both cars adapting, without and with the pairwise row; then the ablation runs
+    (with prediction)."""
     specs = [_loop_spec(LOOP_EGO_START_M, pred) for pred in (False, True)]
     specs += [_loop_spec(st, pred) for st in starts for pred in (False, True)]
     if noise:
@@ -537,8 +538,13 @@ def loop_specs(
             f"observation.speed_noise_mps={noise!r}",
         ]
         specs += [_loop_spec(st, True, noisy, variant="noise") for st in starts]
+    # The theorem's setting with both cars adapting (each answers its estimate of the other):
+    # without the row, then with it.
+    both = ["adaptive.vehicles=[]"]
+    specs += [_loop_spec(st, True, both, variant="both") for st in starts[:pairwise]]
     specs += [
-        _loop_spec(st, True, ["adaptive.pairwise_row=true"], variant="pairwise") for st in starts[:pairwise]
+        _loop_spec(st, True, [*both, "adaptive.pairwise_row=true"], variant="pairwise")
+        for st in starts[:pairwise]
     ]
     specs += [_loop_spec(start, True, extra, label) for label, start, extra in ablations]
     return specs
@@ -711,7 +717,7 @@ def experiment_loop(
     for st in starts[:pairwise]:
         r = pick(True, "pairwise", start=st["start"])
         if r is not None:
-            base = pick(True, start=st["start"])
+            base = pick(True, "both", start=st["start"])
             pairwise_rows.append(
                 {
                     "start": st["start"],

@@ -13,6 +13,11 @@ latency. For each level the prediction trials run as in experiment 1 and report
   experiment (its styles, reference gap and mirror rule) picks, from the observer's final estimate,
   the answer the target's true ``alpha`` calls for (an unconverged estimate gets the rule's
   default answer);
+* ``split_accuracy``: the share of trials whose final estimate is converged and on the same side
+  as the true ``alpha`` of ``split_kappa`` (a boundary through the middle of the trials' true
+  ``kappa`` at that reference gap, :func:`split_kappa`). The rule's two styles lie on either side
+  of every trial, so its answer is the same for all of them; the split tests whether an estimate
+  tells a bolder target from a more timid one;
 * ``kappa_error_median``, ``kappa_error_max``: ``|kappa_hat / kappa - 1|`` at that reference gap;
 * the safety figures on true states (SUMO's positions).
 
@@ -78,8 +83,21 @@ def adaptive_rule():
     )
 
 
-def classify_trials(rows: list[dict[str, Any]], rule) -> None:
-    """Add ``right_answer`` and ``kappa_error`` (at the rule's reference gap) to every trial row."""
+def split_kappa(rows: list[dict[str, Any]], rule) -> float | None:
+    """A boundary [m^2/s] through the middle of the trials' true ``kappa`` at the rule's reference
+    gap: the geometric mean of the two middle values in order (``n // 2`` of the trials lie
+    below it), so that no trial sits on it."""
+    if len(rows) < 2:
+        return None
+    truth = np.asarray([r["true_alpha"] for r in rows], dtype=np.float64)
+    k = np.sort(rule.aggressiveness(truth))
+    m = k.size // 2
+    return float(np.sqrt(k[m - 1] * k[m]))
+
+
+def classify_trials(rows: list[dict[str, Any]], rule, split: float | None = None) -> None:
+    """Add ``right_answer``, ``right_side`` (of ``split``, see :func:`split_kappa`) and
+    ``kappa_error`` (at the rule's reference gap) to every trial row."""
     for r in rows:
         truth = np.asarray(r["true_alpha"], dtype=np.float64)[None]
         want = int(rule.respond(truth, [True])[0])
@@ -92,6 +110,12 @@ def classify_trials(rows: list[dict[str, Any]], rule) -> None:
             k_true = float(rule.aggressiveness(truth)[0])
             err = abs(k_hat / k_true - 1.0)
         r["right_answer"] = got == want
+        r["right_side"] = (
+            split is not None
+            and est is not None
+            and bool(r["final_converged"])
+            and (k_hat > split) == (float(rule.aggressiveness(truth)[0]) > split)
+        )
         r["kappa_error"] = err
 
 
@@ -114,6 +138,7 @@ def _level(rows: list[dict[str, Any]], noise: float, latency: float) -> dict[str
         "median_convergence_steps": float(np.median(steps)) if steps else None,
         "max_convergence_steps": int(np.max(steps)) if steps else None,
         "classification_accuracy": sum(r["right_answer"] for r in rows) / n if n else None,
+        "split_accuracy": sum(r["right_side"] for r in rows) / n if n else None,
         "kappa_error_median": float(np.median(kerr)) if kerr else None,
         "kappa_error_max": float(np.max(kerr)) if kerr else None,
         "safety": _safety_total([{"safety": r["safety"]} for r in rows]),
@@ -167,15 +192,19 @@ def experiment_noise(
                 )
     entries = []
     every = []
+    # The boundary from every trial's true style (the level with the most trials; all levels
+    # draw their trials from the same list).
+    split = split_kappa(max(by_level.values(), key=len), rule)
     for lv in levels:
         rows = sorted(by_level[lv], key=lambda r: r["trial"])
-        classify_trials(rows, rule)
+        classify_trials(rows, rule, split)
         entries.append(_level(rows, *lv))
         every += [{"safety": r["safety"]} for r in rows]
     head = next((e for e in entries if (e["position_noise_m"], e["latency_s"]) == HEADLINE_LEVEL), None)
     return {
         "scenario": "prediction.toml",
         "rule": {"styles": dict(zip(rule.names, rule.alphas.tolist(), strict=True))},
+        "split_kappa": split,
         "levels": entries,
         "headline": head,
         "ladder_trials": list(ladder_trials),

@@ -323,8 +323,8 @@ def _classic_section(doc: dict[str, Any], c: dict[str, Any]) -> list[str]:
         + (", ".join(f"`gamma` = {e['gamma']:g}" for e in changed) or "no `gamma`")
         + ": `h^3` is stronger than `h` beyond the reference gap, where the negotiation starts, "
         "and weaker inside it. Where `gamma h` already merges in front the two orders change the "
-        f"ego's pass time by at most {_f(same_gap)} s (the paper's 'too minor to tell'). In SI "
-        "units `gamma h^3` with any of these `gamma` never yields."
+        f"ego's pass time by at most {_f(same_gap)} s (the paper's 'too minor to tell'). "
+        + _si_sentence(c["cubic_si"])
     )
     add("")
     add("![classic CBF: distance over time](classic_distance.png)")
@@ -583,11 +583,22 @@ def _adapting_sentence(adapting: list[str] | None) -> str:
     )
 
 
+def _si_sentence(si: list[dict[str, Any]]) -> str:
+    """What ``gamma h^3`` in SI units does at the swept ``gamma`` (``h^3`` in m^6 dwarfs ``h``)."""
+    orders = sorted({r["order"] for r in si})
+    if orders == ["front"]:
+        return "In SI units `gamma h^3` with any of these `gamma` never yields."
+    shown = ", ".join(f"{r['gamma']:g} {r['order']}" for r in si)
+    return f"In SI units `gamma h^3` gives: {shown}."
+
+
 def _pairwise_section(pw: dict[str, Any]) -> list[str]:
     out = [
         "**The pairwise condition** (`adaptive.pairwise_row = true`: the paper's theorem, "
         "`2 dx . u_i dt + (alpha_i - alpha_j) . H(h) >= 0` as an extra row once the partner's "
-        f"estimate has converged), with prediction, at the first {len(pw['runs'])} random starts:",
+        "estimate has converged), with prediction and both cars adapting "
+        f"(`adaptive.vehicles = []`), at the first {len(pw['runs'])} random starts (the order "
+        "without the row is of the same runs without it):",
         "",
     ]
     rows = [
@@ -649,8 +660,13 @@ def _noise_section(nz: dict[str, Any]) -> list[str]:
         "(per axis) and speeds and a latency (`sumo_pcbf.observation`); the P-CBF rows add the "
         "perception margin, the estimator weighs each sample by its noise-propagated variance. "
         "*Answered right*: the in-the-loop experiment's adaptive rule, given the observer's final "
-        "estimate, picks the answer the target's true `alpha` calls for. *Elapsed steps*: from the "
-        "start of the target's interaction to the first converged estimate the observer holds.",
+        "estimate, picks the answer the target's true `alpha` calls for. *Right side*: the "
+        "converged final estimate and the true `alpha` lie on the same side of a boundary through "
+        "the middle of the trials' true `kappa` at that reference gap "
+        f"({_f(nz.get('split_kappa'), '.1f')} m²/s; the rule's two styles lie on either side of "
+        "every trial, so its answer alone cannot tell them apart). "
+        "*Elapsed steps*: from the start of the target's interaction to the first converged "
+        "estimate the observer holds.",
         "",
     ]
     rows = [
@@ -660,6 +676,7 @@ def _noise_section(nz: dict[str, Any]) -> list[str]:
             str(e["trials"]),
             _pct(e["converged_fraction"]),
             _pct(e["classification_accuracy"]),
+            _pct(e.get("split_accuracy")),
             _f(e["rmse_mean"], ".2e"),
             _f(e["rmse_max"], ".2e"),
             _f(e["kappa_error_median"], ".3f"),
@@ -671,11 +688,11 @@ def _noise_section(nz: dict[str, Any]) -> list[str]:
         for e in nz["levels"]
     ]
     out += _table(
-        ["noise [m, m/s]", "latency [s]", "trials", "converged", "answered right", "RMSE mean",
-         "RMSE max", "median |kappa err|", "max |kappa err|", "median elapsed steps", "collisions",
-         "min h [m²]"],
+        ["noise [m, m/s]", "latency [s]", "trials", "converged", "answered right", "right side",
+         "RMSE mean", "RMSE max", "median |kappa err|", "max |kappa err|", "median elapsed steps",
+         "collisions", "min h [m²]"],
         rows,
-        "rrrrrrrrrrrr",
+        "rrrrrrrrrrrrr",
     )  # fmt: skip
     out += ["", "![noise: RMSE and accuracy](noise.png)", ""]
     return out
@@ -823,7 +840,7 @@ def write_figures(doc: dict[str, Any], out: Path) -> list[str]:
     written = []
     plt.rcParams.update({"font.size": 9, "axes.grid": True, "grid.alpha": 0.3})
     if "prediction" in doc:
-        written.append(_fig_prediction(plt, doc["prediction"], out))
+        written.append(_fig_prediction(plt, doc["prediction"], out, doc["paper"]))
     if "classic" in doc:
         written.append(_fig_classic(plt, doc["classic"], out))
     if "weighting" in doc:
@@ -844,10 +861,15 @@ def _fig_noise(plt, nz: dict[str, Any], out: Path) -> str:
         x = [max(e["position_noise_m"], 1e-4) for e in rows]
         ax1.plot(x, [e["rmse_mean"] for e in rows], "o-", label=f"latency {lat:g} s")
         ax2.plot(
-            x, [100 * (e["classification_accuracy"] or 0) for e in rows], "o-", label=f"latency {lat:g} s"
+            x,
+            [100 * (e["classification_accuracy"] or 0) for e in rows],
+            "o-",
+            label=f"answered right, latency {lat:g} s",
         )
         ax2.plot(x, [100 * (e["converged_fraction"] or 0) for e in rows], "x--", alpha=0.6,
                  label=f"converged, latency {lat:g} s")  # fmt: skip
+        ax2.plot(x, [100 * (e.get("split_accuracy") or 0) for e in rows], "s:", alpha=0.8,
+                 label=f"right side, latency {lat:g} s")  # fmt: skip
     for ax in (ax1, ax2):
         ax.set_xscale("log")
         ax.set_xlabel("position / speed noise [m, m/s] (0 drawn at 1e-4)")
@@ -876,7 +898,7 @@ def _representative(p: dict[str, Any]) -> dict[str, Any]:
     return cands[(len(cands) - 1) // 2]
 
 
-def _fig_prediction(plt, p: dict[str, Any], out: Path) -> str:
+def _fig_prediction(plt, p: dict[str, Any], out: Path, paper: dict[str, Any]) -> str:
     h_ref = p["yardstick"]["h_ref_m2"]
     t = _representative(p)
     q = len(t["true_alpha"])
@@ -929,14 +951,16 @@ def _fig_prediction(plt, p: dict[str, Any], out: Path) -> str:
         color="k",
         label="all steps since the first binding one",
     )
-    ax.axhline(10, color=TRUTH_COLOR, ls="--", lw=1.2, label="paper: 10 steps")
+    steps = paper["converge_steps"]
+    ax.axhline(steps, color=TRUTH_COLOR, ls="--", lw=1.2, label=f"paper: {steps} steps")
     ax.set_yscale("log")
     ax.set_xlabel("trial")
     ax.set_ylabel("steps to convergence")
     ax.legend(fontsize=7)
     ax2 = fig.add_subplot(grid[1, max(1, q // 2 + 1) :])
     ax2.semilogy(idx, [tr["rmse"] for tr in trials], "s", ms=4, color=EGO_COLOR, label="RMSE, final estimate")
-    ax2.axhline(6.32e-6, color=TRUTH_COLOR, ls="--", lw=1.2, label="paper: mean 6.32e-6")
+    rmse = paper["rmse_mean"]
+    ax2.axhline(rmse, color=TRUTH_COLOR, ls="--", lw=1.2, label=f"paper: mean {rmse:.3g}")
     ax2.set_xlabel("trial")
     ax2.set_ylabel("RMSE (paper units)")
     ax2.legend(fontsize=7)
