@@ -904,16 +904,20 @@ class StyleEstimator:
     def _rescale(self, slots: IntArray, new_href: FloatArray) -> None:
         """Express pairs in new units ``h_ref -> new_href`` without losing their information.
 
-        With ``rho = new/old`` and ``D = diag(rho^(2p-1))`` the old features are ``z_old = D z_new``
-        and ``theta_new = D theta_old / rho``, so ``R_new = R_old D^-1`` and ``r_new = r_old / rho``
-        (the least-squares objective is only scaled by ``1/rho^2``).
+        With ``rho = new/old`` and ``D = diag(rho^(2p+1))`` the old features are ``z_old = D z_new``
+        and ``theta_new = D theta_old / rho``. A row enters the fit as ``(z h_ref / t, y / t)``, so
+        an old row in the new units is ``rho D^-1`` times its old weights with the same target:
+        ``R_new = rho R_old D^-1`` and ``r_new = r_old``. Old and new samples then keep their
+        relative weights and ``R`` its scale, which the standard errors (:meth:`_kappa_se`) and the
+        envelope test's leverage read. (Scaling ``r`` by ``1 / rho`` instead gives the same
+        ``theta`` but an ``R`` off by ``rho``: after a move from 5518 to 55 m^2 the standard
+        error of a noisy fit came out 100 times too small.)
         """
         old = self._h_ref[slots]
         ratio = new_href / old
         exps = 2 * np.arange(self.config.q) + 1
         D = ratio[:, None] ** exps
-        self._R[slots] = self._R[slots] / D[:, None, :]
-        self._r[slots] = self._r[slots] / ratio[:, None]
+        self._R[slots] = self._R[slots] * (ratio[:, None] / D)[:, None, :]
         self._theta[slots] = self._theta[slots] * D / ratio[:, None]
         self._h_ref[slots] = new_href
 

@@ -156,7 +156,7 @@ def test_noisy_estimates_converge_and_their_uncertainty_covers_the_error(noise):
 
 @settings(max_examples=12, deadline=None)
 @given(
-    log_noise=st.floats(-3.0, float(np.log10(0.05))),
+    log_noise=st.floats(-3.0, -1.0),
     linear=st.floats(0.2, 0.8),
     cubic=st.one_of(st.just(0.0), st.floats(1e-6, 2e-4)),
     seed=st.integers(0, 10_000),
@@ -164,12 +164,11 @@ def test_noisy_estimates_converge_and_their_uncertainty_covers_the_error(noise):
 def test_the_reported_uncertainty_covers_the_error_over_noise_levels_and_styles(
     log_noise, linear, cubic, seed
 ):
-    """Followers of linear and two-term styles, observed at 1e-3 to 0.05 m and m/s: a converged
+    """Followers of linear and two-term styles, observed at 1e-3 to 0.1 m and m/s: a converged
     estimate's error of kappa(h_ref) is within its stated confidence (three standard errors).
 
-    Not at 0.1 m and m/s: there, in 3 of 24 random trials (linear styles 0.23 to 0.78), the
-    estimate came out 0.2-2.7 % low against a standard error 11-90 times smaller (README, "What
-    is not solved yet").
+    This found that moving a pair's units (``StyleEstimator._rescale``) scaled its information
+    ``R`` by ``1 / rho``: at 0.1 m the standard error then came out up to 90 times too small.
     """
     converged, err, rel_se = _estimate([linear, cubic], 10.0**log_noise, seed)
     if converged:
@@ -247,3 +246,24 @@ def test_a_single_noisy_outlier_above_does_not_reopen_a_converged_estimate():
     _feed(est, slot, [0.2], np.linspace(490.0, 450.0, 20), rng)
     assert est.converged(slot)[0]
     np.testing.assert_array_equal(est.theta(slot)[0], before)
+
+
+def test_moving_a_pairs_units_keeps_its_estimate_and_uncertainty():
+    """A pair's units follow h (``_rescale`` when h drifts a decade): kappa(h) and its standard
+    error at any h are the same in the old and the new units."""
+    rng = np.random.default_rng(3)
+    est = StyleEstimator(EstimatorConfig(q=3))
+    slot = est.slots([1], [0])
+    _feed(est, slot, [0.3, 1e-7], np.linspace(900.0, 500.0, 60), rng, sd=2.0)
+    assert est.established(slot)[0]
+
+    def kappa_and_se(h):
+        href = est.h_ref(slot)[0]
+        z = (h / href) ** (2 * np.arange(3) + 1)
+        value = href * z @ est.theta(slot)[0]
+        return value, href * np.sqrt(z @ est.covariance(slot)[0] @ z)
+
+    before = [kappa_and_se(h) for h in (40.0, 700.0, 5000.0)]
+    est._rescale(slot, np.array([50.0]))
+    after = [kappa_and_se(h) for h in (40.0, 700.0, 5000.0)]
+    assert np.allclose(after, before, rtol=1e-9, atol=0.0)
