@@ -904,9 +904,10 @@ class StyleEstimator:
     def _rescale(self, slots: IntArray, new_href: FloatArray) -> None:
         """Express pairs in new units ``h_ref -> new_href`` without losing their information.
 
-        With ``rho = new/old`` and ``D = diag(rho^(2p+1))`` the old features are ``z_old = D z_new``
-        and ``theta_new = D theta_old / rho``. A row enters the fit as ``(z h_ref / t, y / t)``, so
-        an old row in the new units is ``rho D^-1`` times its old weights with the same target:
+        With ``rho = new/old`` and ``D = diag(rho^(2p-1))`` (``p = 1..q``) the old features are
+        ``z_old = D z_new`` and ``theta_new = D theta_old / rho``. A row enters the fit as
+        ``(z h_ref / t, y / t)``, so an old row in the new units is ``rho D^-1`` times its old
+        weights with the same target:
         ``R_new = rho R_old D^-1`` and ``r_new = r_old``. Old and new samples then keep their
         relative weights and ``R`` its scale, which the standard errors (:meth:`_kappa_se`) and the
         envelope test's leverage read. (Scaling ``r`` by ``1 / rho`` instead gives the same

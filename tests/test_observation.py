@@ -3,7 +3,7 @@ noisy traces."""
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from sumo_pcbf.errors import ScenarioError
@@ -171,8 +171,8 @@ def test_the_reported_uncertainty_covers_the_error_over_noise_levels_and_styles(
     ``R`` by ``1 / rho``: at 0.1 m the standard error then came out up to 90 times too small.
     """
     converged, err, rel_se = _estimate([linear, cubic], 10.0**log_noise, seed)
-    if converged:
-        assert abs(err) <= 3.0 * rel_se + 1e-12, (err, rel_se)
+    assume(converged)  # (the parametrised test above asserts convergence)
+    assert abs(err) <= 3.0 * rel_se + 1e-12, (err, rel_se)
 
 
 def test_lost_messages_only_delay_the_estimate():

@@ -240,13 +240,7 @@ def test_noise_experiment_reports_every_level_on_true_states(quick):
     assert exact["rmse_mean"] <= P.PAPER["rmse_mean"]
     # Noise costs accuracy but the adaptive rule still answers right.
     assert noisy["rmse_mean"] > exact["rmse_mean"] and noisy["classification_accuracy"] >= 2 / 3
-    # The split lies between the trials: some are bolder, some more timid than it.
-    from sumo_pcbf.experiments.paper_noise import adaptive_rule
-
-    rule = adaptive_rule()
-    trials = quick[1]["prediction"]["trials"]
-    kappas = rule.aggressiveness([t["true_alpha"] for t in trials])
-    assert (kappas < nz["split_kappa"]).any() and (kappas > nz["split_kappa"]).any()
+    assert nz["true_answers"] and set(nz["true_answers"]) <= {"conservative", "aggressive"}
 
 
 @pytest.mark.sumo

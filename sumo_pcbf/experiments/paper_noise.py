@@ -15,9 +15,10 @@ latency. For each level the prediction trials run as in experiment 1 and report
   default answer);
 * ``split_accuracy``: the share of trials whose final estimate is converged and on the same side
   as the true ``alpha`` of ``split_kappa`` (a boundary through the middle of the trials' true
-  ``kappa`` at that reference gap, :func:`split_kappa`). The rule's two styles lie on either side
-  of every trial, so its answer is the same for all of them; the split tests whether an estimate
-  tells a bolder target from a more timid one;
+  ``kappa`` at that reference gap, :func:`split_kappa`; ``None`` without one). The rule answers
+  with the style nearest in ``log kappa``; when every trial's true style calls for the same answer
+  (``true_answers`` in the experiment's result), ``classification_accuracy`` alone cannot tell a
+  bolder target from a more timid one, and the split can;
 * ``kappa_error_median``, ``kappa_error_max``: ``|kappa_hat / kappa - 1|`` at that reference gap;
 * the safety figures on true states (SUMO's positions).
 
@@ -110,9 +111,11 @@ def classify_trials(rows: list[dict[str, Any]], rule, split: float | None = None
             k_true = float(rule.aggressiveness(truth)[0])
             err = abs(k_hat / k_true - 1.0)
         r["right_answer"] = got == want
+        r["true_answer"] = rule.names[want]
         r["right_side"] = (
-            split is not None
-            and est is not None
+            None
+            if split is None
+            else est is not None
             and bool(r["final_converged"])
             and (k_hat > split) == (float(rule.aggressiveness(truth)[0]) > split)
         )
@@ -138,7 +141,9 @@ def _level(rows: list[dict[str, Any]], noise: float, latency: float) -> dict[str
         "median_convergence_steps": float(np.median(steps)) if steps else None,
         "max_convergence_steps": int(np.max(steps)) if steps else None,
         "classification_accuracy": sum(r["right_answer"] for r in rows) / n if n else None,
-        "split_accuracy": sum(r["right_side"] for r in rows) / n if n else None,
+        "split_accuracy": (
+            sum(r["right_side"] for r in rows) / n if n and rows[0]["right_side"] is not None else None
+        ),
         "kappa_error_median": float(np.median(kerr)) if kerr else None,
         "kappa_error_max": float(np.max(kerr)) if kerr else None,
         "safety": _safety_total([{"safety": r["safety"]} for r in rows]),
@@ -205,6 +210,9 @@ def experiment_noise(
         "scenario": "prediction.toml",
         "rule": {"styles": dict(zip(rule.names, rule.alphas.tolist(), strict=True))},
         "split_kappa": split,
+        # The answers the trials' true styles call for (one answer: "answered right" cannot fail
+        # on the class, see split_accuracy).
+        "true_answers": sorted({r["true_answer"] for rows in by_level.values() for r in rows}),
         "levels": entries,
         "headline": head,
         "ladder_trials": list(ladder_trials),

@@ -456,7 +456,7 @@ def _loop_section(doc: dict[str, Any], lp: dict[str, Any]) -> list[str]:
     if lp.get("pairwise", {}).get("runs"):
         lines += _pairwise_section(lp["pairwise"])
     if lp.get("ablations"):
-        add("**Why the estimator settings differ from the package defaults** (with prediction):")
+        add("**The package's default estimator settings** (with prediction), for comparison:")
         add("")
         lines += _ablation_table(lp["ablations"])
         add("")
@@ -567,20 +567,36 @@ def _loop_distribution(lp: dict[str, Any]) -> list[str]:
     return out
 
 
+def _answers_clause(answers: list[str] | None) -> str:
+    """Why the split is there, when every trial calls for one answer of the rule."""
+    if not answers or len(answers) > 1:
+        return ""
+    return (
+        f": every trial's true style calls for the same answer of the rule (`{answers[0]}`), so "
+        "*answered right* alone cannot tell a bolder target from a more timid one"
+    )
+
+
 def _adapting_sentence(adapting: list[str] | None) -> str:
     """Who adapts in the in-the-loop runs, from the scenario's ``adaptive.vehicles``."""
     if adapting is None:
         return ""
     listed = ", ".join(f'"{v}"' for v in adapting)
-    if "merger" not in adapting and adapting:
+    key = f"`adaptive.vehicles = [{listed}]`"
+    ego = not adapting or "ego" in adapting
+    merger = not adapting or "merger" in adapting
+    if ego and not merger:
         return (
-            f"The merger keeps its style throughout (`adaptive.vehicles = [{listed}]`: the paper's "
-            "prediction object runs a fixed P-CBF). "
+            f"The merger keeps its style throughout ({key}: the paper's prediction object runs a "
+            "fixed P-CBF). "
         )
-    return (
-        f"The merger adapts too (`adaptive.vehicles = [{listed}]`): it answers its own converged "
-        "estimate of the ego by the same rule. "
-    )
+    if ego and merger:
+        return (
+            f"The merger adapts too ({key}): it answers its own converged estimate of the ego by "
+            "the same rule. "
+        )
+    who = "the merger adapts, the ego keeps its style" if merger else "neither car adapts"
+    return f"Here {who} ({key}). "
 
 
 def _si_sentence(si: list[dict[str, Any]]) -> str:
@@ -663,8 +679,7 @@ def _noise_section(nz: dict[str, Any]) -> list[str]:
         "estimate, picks the answer the target's true `alpha` calls for. *Right side*: the "
         "converged final estimate and the true `alpha` lie on the same side of a boundary through "
         "the middle of the trials' true `kappa` at that reference gap "
-        f"({_f(nz.get('split_kappa'), '.1f')} m²/s; the rule's two styles lie on either side of "
-        "every trial, so its answer alone cannot tell them apart). "
+        f"({_f(nz.get('split_kappa'), '.1f')} m²/s){_answers_clause(nz.get('true_answers'))}. "
         "*Elapsed steps*: from the start of the target's interaction to the first converged "
         "estimate the observer holds.",
         "",
