@@ -253,6 +253,8 @@ class _Registry:
         ("best_offset", np.int64, 0),
         ("best_length", np.float64, np.inf),
         ("best_target", np.intp, -1),
+        ("best_sequence_end", np.float64, np.inf),
+        ("best_sequence_lane", np.intp, -1),
     )
 
     def ensure(self, n: int) -> None:
@@ -313,6 +315,76 @@ class PairGeometry:
     r: FloatArray  # (p,) [m]
     distance: FloatArray  # (p,) [m]
     h: FloatArray  # (p,) [m^2]
+
+
+def braking_gap(v_follower, v_leader, b_follower, b_leader):
+    """How much farther the follower runs than its leader when both brake to a stop [m]:
+
+        max(0, v_f^2 / (2 b_f) - v_l^2 / (2 b_l))        (v [m/s], b > 0 [m/s^2])
+
+    A follower this far behind (bumper to bumper, plus its standstill gap) stops behind a leader
+    that brakes at ``b_l`` when it brakes at ``b_f`` itself, without reaction time.
+    """
+    return np.maximum(0.0, v_follower**2 / (2.0 * b_follower) - v_leader**2 / (2.0 * b_leader))
+
+
+def courtesy_passed_on(pairs: ConflictPairs, courtesy: BoolArray, controlled, length, r_safe: float):
+    """Courtesy one vehicle further back, as (vehicle, merger, front-to-front gap [m]) arrays.
+
+    ``courtesy`` marks lane-change pairs (merger ahead, target lane's follower behind) whose
+    follower is to let the merger in. That follower is the nearest vehicle behind the merger; at
+    speed it is often too close to stop behind it (a car 4 m behind a standing truck's rear at
+    9 m/s), and once it has passed, the next one is as close. So a controlled vehicle right behind
+    such a follower (its ``FOLLOWER`` pairs) lets the merger in as well, while its centre is still
+    ``r`` behind the merger's: behind a follower that stops it stops anyway, behind one that passes
+    it is the gap.
+    """
+    empty = (np.zeros(0, np.intp), np.zeros(0, np.intp), np.zeros(0))
+    first = courtesy.nonzero()[0]
+    if first.size == 0:
+        return empty
+    fol = ((pairs.kind == KIND_FOLLOWER) & (pairs.gap_m <= 0) & controlled[pairs.other]).nonzero()[0]
+    owner = pairs.ego[fol]  # ascending: pairs are ordered by ego
+    follower = pairs.other[first]
+    lo, hi = np.searchsorted(owner, follower, "left"), np.searchsorted(owner, follower, "right")
+    count = hi - lo
+    if not count.any():
+        return empty
+    at = fol[np.repeat(lo, count) + np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)]
+    merger = np.repeat(pairs.ego[first], count)
+    back = pairs.other[at]
+    gap = np.repeat(-pairs.gap_m[first], count) - pairs.gap_m[at]
+    centre_gap = gap - 0.5 * (length[merger] - length[back])
+    keep = centre_gap >= pair_radius(r_safe, length[merger], length[back])
+    return back[keep], merger[keep], gap[keep]
+
+
+def landing_conflicts(
+    pending, i, j, conflict_now, centre, landed_centre, landed_heading, width, length, r_safe: float
+) -> BoolArray:
+    """Pending lane changes that would put the ego inside the radius of a vehicle in conflict with it
+    by the audit's measure (:func:`sumo_pcbf.audit.conflict_mask`), whichever lane that vehicle is on.
+
+    ``(i, j)`` are the audit's candidate pairs and ``conflict_now`` their conflict mask now;
+    ``landed_centre`` / ``landed_heading`` (n, 2) hold every vehicle where it will be, a pending ego
+    on its target lane. The target lane's leader and follower are not the only ones a change can
+    reach: a 15 m truck still angled off a junction's curve reaches into the next lane. A pair that
+    is already unsafe and in conflict is not the change's doing and does not block it.
+    """
+    out = np.zeros(pending.size, dtype=bool)
+    mine = pending[i] | pending[j]
+    if not mine.any():
+        return out
+    a, b = i[mine], j[mine]
+    r2 = pair_radius(r_safe, length[a], length[b]) ** 2
+    d = landed_centre[a] - landed_centre[b]
+    landed = conflict_mask(landed_centre, landed_heading, width, a, b)
+    landed &= np.einsum("pk,pk->p", d, d) < r2
+    d = centre[a] - centre[b]
+    hit = landed & ~(conflict_now[mine] & (np.einsum("pk,pk->p", d, d) < r2))
+    out[a[hit & pending[a]]] = True
+    out[b[hit & pending[b]]] = True
+    return out
 
 
 def pair_geometry(
@@ -444,6 +516,9 @@ class PcbfController:
     ) -> None:
         self.scenario = scenario
         self.table = table
+        # Lanes inside junctions: the route view does not ask for changes there, so the gate
+        # cannot check one, and SUMO's strategic changer may not make it either.
+        self._internal_lane = np.array([lane_id.startswith(":") for lane_id in table.lane_ids], dtype=bool)
         self.geometry = geometry
         self.seed = int(seed)
         self.on_step = on_step
@@ -967,7 +1042,11 @@ class PcbfController:
             row_veh.append(local[pairs.ego[ri]])
             row_c.append(c)
             row_d.append(d)
-        # Stop points: keep the vehicle able to stop before them at its hardest braking.
+        # Stop points: keep the vehicle able to stop before them at its hardest braking; also
+        # before the end of the lanes it can follow without a change (a ramp into an acceleration
+        # lane), which is no point to plan a stop at until the change is due on the lane itself.
+        if snap.route is not None:
+            stop_m = np.minimum(stop_m, snap.route.sequence_end_m - LANE_END_MARGIN_M)
         stopping = (controlled & np.isfinite(stop_m)).nonzero()[0]
         if stopping.size:
             decel = -self.registry.a_min[snap.uid[stopping]]
@@ -1016,9 +1095,11 @@ class PcbfController:
         """Cruise to ``v_des``, and keep a time gap to the vehicle or stop point ahead (ACC-style):
 
             a_cruise = clip(k (v_des - v), -b_comf, a_comf)
-            a_follow = k_s (s - s0 - T v) + k_v (v_lead - v),    s = bumper gap [m]
-            s0 >= r_ij + margin - (L_i + L_j) / 2    (standing still inside the safe set)
-            s0 += max(0, v^2 / (2 b_i) - v_lead^2 / (2 b_lead))  where b_i < b_lead (a truck)
+            a_follow = k_s (s - s0 - H) + k_v (v_lead - v),    s = bumper gap [m]
+            s0 >= max(s_0, minGap_i, r_ij + margin - (L_i + L_j) / 2)
+            s0 += B  where b_i < b_lead (a truck),  B = max(0, v^2 / (2 b_i) - v_lead^2 / (2 b_lead))
+            H  = max(T v, B) behind a route leader or stop point (b_lead: its vType's decel; a stop
+                 point has v_lead = 0), T v otherwise (b_i: the vehicle's hardest braking)
             a_nom    = min(a_cruise, clip(a_follow, a_min, a_comf))
 
         The vehicle ahead is the leader along the route, a merge partner ahead in
@@ -1059,18 +1140,27 @@ class PcbfController:
         a_follow = full(speed.size, np.inf)
         if e.size:
             gap = gap_ff - length[o]  # bumper to bumper (negative for a follower to fall behind)
-            # Standing still, the barrier wants the centres r + margin apart: never plan closer.
+            # Standing still, the barrier wants the centres r + margin apart: never plan closer; nor
+            # closer than the vehicle's own minGap, which SUMO's lane-change model asks of it when a
+            # vehicle it lets in changes in front of it (a truck 2.6 m behind a car with a 3 m minGap
+            # blocks that change for good).
             r = pair_radius(self.r_safe, length[e], length[o])
-            s0 = np.maximum(self.standstill_gap, r + self.row_margin - 0.5 * (length[e] + length[o])) + extra
-            # A vehicle that brakes less than its leader (a truck behind a car) keeps the
-            # difference of their braking distances on top: it can stop behind a leader braking
-            # at its vType's decel.
+            s0 = np.maximum(self.standstill_gap, reg.min_gap[uid[e]])
+            s0 = np.maximum(s0, r + self.row_margin - 0.5 * (length[e] + length[o])) + extra
+            # Braking distances: a vehicle that brakes less than its leader (a truck behind a car)
+            # keeps their difference on top, so it can stop behind a leader braking at its
+            # vType's decel. Behind a route leader, the time gap is at least that difference: the
+            # linear law alone weighs a large gap against a large closing speed and brakes too
+            # late for a slow queue ahead.
             b_e, b_o = -reg.a_min[uid[e]], reg.decel[uid[o]]
+            braking = braking_gap(speed[e], speed[o], b_e, b_o)
             weaker = b_e < b_o
-            s0 = s0 + np.where(
-                weaker, np.maximum(0.0, speed[e] ** 2 / (2 * b_e) - speed[o] ** 2 / (2 * b_o)), 0.0
-            )
-            acc = self.follow_gap_gain * (gap - s0 - self.time_gap * speed[e]) + (
+            s0 = s0 + np.where(weaker, braking, 0.0)
+            route_leader = np.zeros(e.size, dtype=bool)
+            route_leader[: ahead.size] = pairs.kind[ahead] == KIND_LEADER
+            headway = self.time_gap * speed[e]
+            headway = np.where(route_leader & ~weaker, np.maximum(headway, braking), headway)
+            acc = self.follow_gap_gain * (gap - s0 - headway) + (
                 self.follow_speed_gain * (speed[o] - speed[e])
             )
             np.minimum.at(a_follow, e, np.maximum(acc, floor))
@@ -1078,7 +1168,10 @@ class PcbfController:
         if stopping.any():
             k = stopping.nonzero()[0]
             gap = stop_m[k]
-            acc = self.follow_gap_gain * (gap - self.standstill_gap - self.time_gap * speed[k]) - (
+            # A stop point is a standing leader (as above, the time gap covers its braking distance).
+            stopping_distance = braking_gap(speed[k], 0.0, -reg.a_min[uid[k]], 1.0)
+            headway = np.maximum(self.time_gap * speed[k], stopping_distance)
+            acc = self.follow_gap_gain * (gap - self.standstill_gap - headway) - (
                 self.follow_speed_gain * speed[k]
             )
             # The end of a lane to leave: keep the speed the merge needs, and brake only when a
@@ -1102,7 +1195,10 @@ class PcbfController:
           change off an acceleration lane further back is the merge the P-CBF rows negotiate),
           and only while the follower's centre is still ``r`` behind the merger's: a car 16.5 m
           behind a 15 m truck's front is 11.5 m from its centre, inside r = 12.5 m, and waiting
-          there would block both;
+          there would block both; nor once it is closer to the merger's rear than its own minGap,
+          where SUMO's lane changer will not put the merger (a truck 2.6 m behind a car's rear
+          with a 3 m minGap held both for 470 s on I-24); the controlled vehicle behind the
+          follower is asked too (:func:`courtesy_passed_on`);
         - taking a gap: otherwise a due vehicle blocked by the target lane's follower (beside it,
           or closing in) falls back behind it instead of driving beside it to the lane's end, as
           SUMO's drivers do, never below :data:`FALL_BACK_MIN_MPS` (stopping beside a crawling
@@ -1121,21 +1217,31 @@ class PcbfController:
         behind = changing & (pairs.gap_m <= 0) & due[pairs.ego]
         courtesy = behind & snap.controlled[pairs.other]
         courtesy &= (lane_end[pairs.ego] < COURTESY_M) | (changes[pairs.ego] >= 2)
+        passed_on = courtesy_passed_on(pairs, courtesy, snap.controlled, length, self.r_safe)
         centre_gap = -pairs.gap_m - 0.5 * (length[pairs.ego] - length[pairs.other])
         courtesy &= centre_gap >= pair_radius(self.r_safe, length[pairs.ego], length[pairs.other])
+        # Nor once the follower is closer to the merger's rear than its own minGap: SUMO's lane
+        # changer will not put the merger there, and a follower waiting for it blocks both.
+        courtesy &= -pairs.gap_m - length[pairs.ego] >= self.registry.min_gap[snap.uid[pairs.other]]
         fall_back = behind & self._lc_blocking & ~courtesy
         fall_back &= (speed[pairs.other] >= FALL_BACK_MIN_MPS) & (speed[pairs.ego] > FALL_BACK_MIN_MPS)
         courtesy, fall_back = courtesy.nonzero()[0], fall_back.nonzero()[0]
         fb_floor = np.maximum(
             -self.nominal_decel, (FALL_BACK_MIN_MPS - speed[pairs.ego[fall_back]]) / self.dt
         )
-        ego = np.concatenate([pairs.ego[target_leader], pairs.other[courtesy], pairs.ego[fall_back]])
-        other = np.concatenate([pairs.other[target_leader], pairs.ego[courtesy], pairs.other[fall_back]])
-        gap = np.concatenate([pairs.gap_m[target_leader], -pairs.gap_m[courtesy], pairs.gap_m[fall_back]])
+        ego = np.concatenate(
+            [pairs.ego[target_leader], pairs.other[courtesy], passed_on[0], pairs.ego[fall_back]]
+        )
+        other = np.concatenate(
+            [pairs.other[target_leader], pairs.ego[courtesy], passed_on[1], pairs.other[fall_back]]
+        )
+        gap = np.concatenate(
+            [pairs.gap_m[target_leader], -pairs.gap_m[courtesy], passed_on[2], pairs.gap_m[fall_back]]
+        )
         floor = np.concatenate(
             [
                 full(target_leader.size, -self.nominal_decel),
-                full(courtesy.size, 0.5 * self.a_min),
+                full(courtesy.size + passed_on[0].size, 0.5 * self.a_min),
                 fb_floor,
             ]
         )
@@ -1161,6 +1267,22 @@ class PcbfController:
         front, head = self.geometry.locate(snap.route.change_target[ego], snap.lanepos[ego])
         d = front - 0.5 * snap.length[ego][:, None] * head - self._seen_centre[pairs.other[lc]]
         return np.einsum("pk,pk->p", d, d) - geo.r[lc] ** 2
+
+    def _landing_blocked(self, snap, pending: BoolArray) -> BoolArray:
+        """Pending changes that :func:`landing_conflicts` finds unsafe, with the ego where SUMO puts
+        it (same lane position on the target lane) and the others where the ego perceives them."""
+        i, j, conflict_now = self._near
+        if not (pending[i] | pending[j]).any():
+            return np.zeros(len(snap.ids), dtype=bool)
+        egos = pending.nonzero()[0]
+        front, head = self.geometry.locate(snap.route.change_target[egos], snap.lanepos[egos])
+        landed_centre, landed_heading = self._seen_centre.copy(), snap.heading.copy()
+        landed_centre[egos] = front - 0.5 * snap.length[egos][:, None] * head
+        landed_heading[egos] = head
+        return landing_conflicts(
+            pending, i, j, conflict_now, snap.centre, landed_centre, landed_heading, snap.width,
+            snap.length, self.r_safe,
+        )  # fmt: skip
 
     def _lane_change_gate(self, snap, pairs, geo, alpha) -> tuple[BoolArray, BoolArray]:
         """Which controlled vehicles need a lane change (pending) and may make it now (open).
@@ -1196,6 +1318,7 @@ class PcbfController:
         blocking = self._lc_blocking  # the target-lane neighbours that keep each gate closed
         soft = np.zeros(pairs.ego.size, dtype=bool)  # ... only by a SUMO driver's braking
         blocking[lc[(geo.h[lc] < 0) | (self._landed_h(snap, pairs, geo, lc) < 0)]] = True
+        landing_blocked = self._landing_blocked(snap, pending)
         ahead, behind = lc[pairs.gap_m[lc] > 0], lc[pairs.gap_m[lc] <= 0]
         if ahead.size:
             if self.braking:
@@ -1258,10 +1381,10 @@ class PcbfController:
             # change to SUMO (:data:`HANDOVER_MPS`); every other reason stays hard.
             soft[behind[slow & ~snap.controlled[fol] & ~blocking[behind]]] = True
             blocking[behind[slow]] = True
-        blocked = np.zeros(n, dtype=bool)
+        blocked = landing_blocked.copy()
         blocked[pairs.ego[blocking]] = True
         open_ = pending & ~blocked
-        hard = np.zeros(n, dtype=bool)
+        hard = landing_blocked.copy()
         hard[pairs.ego[blocking & ~soft]] = True
         self._lc_handover = (
             blocked & ~hard & (snap.speed < HANDOVER_MPS) & (route.lane_end_m < HANDOVER_LANE_END_M)
@@ -1278,7 +1401,13 @@ class PcbfController:
         ci = snap.controlled.nonzero()[0]
         set_accelerations(sim, snap.ids, ci, accel, self.dt)
         reg, uid = self.registry, snap.uid
-        want = np.where(pending & ~lc_open & ~self._lc_handover, LC_MODE_BLOCKED, self.lc_mode)
+        shut = pending & ~lc_open & ~self._lc_handover
+        # Inside a junction only a change the gate opened (SUMO's strategic changer changed lanes
+        # on an internal lane of I-24's deceleration-lane junction into a gap 7.4 m from the car
+        # that had just passed there: a violation no gate had seen).
+        inside = (snap.lane >= 0) & self._internal_lane[np.maximum(snap.lane, 0)]
+        shut |= inside & ~(pending & lc_open)
+        want = np.where(shut, LC_MODE_BLOCKED, self.lc_mode)
         change = (snap.controlled & (reg.lc_mode[uid] != want)).nonzero()[0]
         V = sim.vehicle
         for k in change.tolist():

@@ -19,7 +19,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from sumo_pcbf.audit import pair_radius
-from sumo_pcbf.cosim import ROW_MARGIN_M, pair_geometry, row_margin, with_near_leaders, with_route_leaders
+from sumo_pcbf.cosim import (
+    ROW_MARGIN_M,
+    braking_gap,
+    courtesy_passed_on,
+    landing_conflicts,
+    pair_geometry,
+    row_margin,
+    with_near_leaders,
+    with_route_leaders,
+)
 from sumo_pcbf.pairs import ConflictPairs, PairKind
 
 LEADER, FOLLOWER, MERGE, LANE_CHANGE = (int(k) for k in PairKind)
@@ -330,6 +339,100 @@ def test_row_margin():
 
 
 # --- RoadRules.from_net ----------------------------------------------------------------------------
+# --- braking_gap ---------------------------------------------------------------------------------
+def test_braking_gap_values():
+    """The I-24 case a shorter time gap rear-ended: 33.6 m/s behind a leader at 17.1 m/s braking at
+    4.5 m/s^2 needs 92.9 m more than the leader to stop, more than 1.2 s x 33.6 m/s (40 m)."""
+    assert braking_gap(33.6, 17.1, 4.5, 4.5) == pytest.approx((33.6**2 - 17.1**2) / 9.0)
+    assert braking_gap(33.6, 17.1, 4.5, 4.5) > 1.2 * 33.6
+    assert braking_gap(20.0, 20.0, 4.5, 4.5) == 0.0  # same speed, same braking: nothing on top
+    assert braking_gap(10.0, 30.0, 4.5, 4.5) == 0.0  # never negative
+    assert braking_gap(20.0, 20.0, 3.0, 4.5) == pytest.approx(400 / 6 - 400 / 9)  # a truck behind a car
+    assert braking_gap(np.array([0.0, 10.0]), 0.0, 5.0, 1.0).tolist() == [0.0, 10.0]
+
+
+# --- courtesy_passed_on ---------------------------------------------------------------------------
+def test_courtesy_passes_to_the_followers_follower():
+    """Merger 0 (a 15 m truck) on a lane it must leave; 1 is the target lane's follower, 18.8 m behind
+    front to front (courtesy), and 2 follows 1 by 22 m: 2 lets the truck in too, 40.8 m behind it.
+    3 follows 1 on another feeding line but is SUMO-driven: it is not asked."""
+    pairs = table(
+        [
+            (0, 1, LANE_CHANGE, -18.8),
+            (1, 2, FOLLOWER, -22.0),
+            (1, 3, FOLLOWER, -30.0),
+            (2, 1, LEADER, 22.0),
+        ]
+    )
+    courtesy = np.array([k == 0 for k in range(pairs.ego.size)])
+    length = np.array([15.0, 5.0, 5.0, 5.0])
+    controlled = np.array([True, True, True, False])
+    back, merger, gap = courtesy_passed_on(pairs, courtesy, controlled, length, 7.5)
+    assert back.tolist() == [2] and merger.tolist() == [0] and gap.tolist() == pytest.approx([40.8])
+
+
+def test_courtesy_is_not_passed_on_where_it_cannot_help():
+    """No courtesy pair, a follower without followers, and a follower's follower already within r
+    of the merger's centre: nothing is passed on."""
+    length = np.array([15.0, 5.0, 5.0])
+    controlled = np.ones(3, dtype=bool)
+    pairs = table([(0, 1, LANE_CHANGE, -2.0), (1, 2, FOLLOWER, -6.0)])
+    none = np.zeros(pairs.ego.size, dtype=bool)
+    assert courtesy_passed_on(pairs, none, controlled, length, 7.5)[0].size == 0
+    # centre gap of 2 to 0: 8 - (15 - 5) / 2 = 3 m < r = 12.5 m
+    courtesy = pairs.kind == LANE_CHANGE
+    assert courtesy_passed_on(pairs, courtesy, controlled, length, 7.5)[0].size == 0
+    lonely = table([(0, 1, LANE_CHANGE, -18.0)])
+    assert courtesy_passed_on(lonely, lonely.kind == LANE_CHANGE, controlled, length, 7.5)[0].size == 0
+
+
+# --- landing_conflicts ----------------------------------------------------------------------------
+def _landing(truck_angle_deg: float, car_lane: int = 1):
+    """A 15 m truck on lane 0 (y = 0), its front at x = 10 and heading turned by ``truck_angle_deg``
+    (still coming off a curve: at -12 degrees its rear swings 3.1 m towards lane 1), and a car
+    changing from lane 2 to ``car_lane`` with its front at x = 13; lanes 3.2 m apart."""
+    a = math.radians(truck_angle_deg)
+    heading = np.array([[math.cos(a), math.sin(a)], [1.0, 0.0]])
+    front = np.array([[10.0, 0.0], [13.0, 6.4]])
+    length = np.array([15.0, 5.0])
+    width = np.array([2.55, 1.8])
+    centre = front - 0.5 * length[:, None] * heading
+    landed = centre.copy()
+    landed[1] = [13.0 - 2.5, 3.2 * car_lane]
+    pending = np.array([False, True])
+    i, j = np.array([0]), np.array([1])
+    return landing_conflicts(
+        pending, i, j, np.array([False]), centre, landed, heading, width, length, 7.5
+    )  # fmt: skip
+
+
+def test_landing_beside_a_truck_still_angled_off_a_curve_is_refused():
+    assert _landing(-12.0).tolist() == [False, True]
+    assert _landing(-12.0, car_lane=2).tolist() == [False, False]  # staying a lane away is fine
+
+
+def test_landing_beside_a_straight_truck_is_allowed():
+    """Bodies 3.2 m apart across the lane are not in conflict by the audit's measure."""
+    assert _landing(0.0).tolist() == [False, False]
+
+
+def test_landing_does_not_block_a_pair_already_unsafe():
+    """The truck angled into lane 2, the car beside it already in conflict: the change that moves
+    the car away does not make the pair unsafe, so it is not refused for it."""
+    a = math.radians(-12.0)
+    heading = np.array([[math.cos(a), math.sin(a)], [1.0, 0.0]])
+    front = np.array([[10.0, 4.0], [13.0, 6.4]])
+    length, width = np.array([15.0, 5.0]), np.array([2.55, 1.8])
+    centre = front - 0.5 * length[:, None] * heading
+    landed = centre.copy()
+    landed[1] = [10.5, 3.2]
+    out = landing_conflicts(
+        np.array([False, True]), np.array([0]), np.array([1]), np.array([True]), centre, landed, heading,
+        width, length, 7.5,
+    )  # fmt: skip
+    assert out.tolist() == [False, False]
+
+
 @pytest.fixture(scope="module")
 def nets(tmp_path_factory: pytest.TempPathFactory):
     """Lane tables of three netcases and two variants with an edge upstream of the junction:

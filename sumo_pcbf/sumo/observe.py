@@ -63,6 +63,9 @@ class RouteView:
     asked_leader: BoolArray  # whether the route leader was asked (then it replaces the table's)
     change_target: IntArray  # lane-table index of the lane the route needs next (-1: none)
     lane_end_m: FloatArray  # distance the vehicle can still drive on its lane sequence [m] (inf)
+    #                         while its route needs a change from the lane it is on
+    sequence_end_m: FloatArray  # distance to the end of the lanes it can follow without a change
+    #                             [m], where that is before its route's end (inf: none)
     changes_left: IntArray  # lane changes the route needs from this lane (0: none)
     stop_m: FloatArray  # distance to the first closed link ahead [m] (inf: none)
     stop_yellow: BoolArray  # that link is yellow: stop only if the vehicle still can
@@ -174,6 +177,7 @@ def route_view(
         asked_leader=np.zeros(n, dtype=bool),
         change_target=full(n, -1, dtype=np.intp),
         lane_end_m=full(n, np.inf),
+        sequence_end_m=full(n, np.inf),
         changes_left=np.zeros(n, dtype=np.intp),
         stop_m=full(n, np.inf),
         stop_yellow=np.zeros(n, dtype=bool),
@@ -200,16 +204,25 @@ def route_view(
     stale = reg.best_lane[uid_c] != lane_c
     if stale.any():
         for k in ctrl[stale].tolist():
-            offset, length = 0, np.inf
+            offset, length, sequence = 0, np.inf, ()
             lane_id = table.lane_ids[lane[k]]
             for entry in V.getBestLanes(ids[k]):
                 if entry[0] == lane_id:
-                    offset, length = int(entry[3]), float(entry[1])
+                    offset, length, sequence = int(entry[3]), float(entry[1]), entry[5]
                     break
             u = uid[k]
             reg.best_lane[u], reg.best_offset[u], reg.best_length[u] = lane[k], offset, length
+            # Inside a junction getBestLanes has no entry for the internal lane: the sequence goes
+            # on to the lane it was heading for (a truck lost its stop row there and reached the
+            # acceleration lane 4.4 m/s^2 of braking from its end).
+            if sequence:
+                reg.best_sequence_lane[u] = table.index_of([sequence[-1]])[0]
+            elif lane_id.startswith(":") and reg.best_sequence_lane[u] >= 0:
+                sequence = (table.lane_ids[reg.best_sequence_lane[u]],)
+            reg.best_sequence_end[u] = _sequence_end(V, ids[k], table, sequence, lanepos[k])
             target = rules.left[lane[k]] if offset > 0 else rules.right[lane[k]] if offset < 0 else -1
             reg.best_target[u] = target
+    view.sequence_end_m[ctrl] = reg.best_sequence_end[uid_c] - lanepos[ctrl]
     target = reg.best_target[uid_c]
     changing = target >= 0
     if changing.any():
@@ -222,6 +235,25 @@ def route_view(
         for k in ctrl[rules.approach[lane_c]].tolist():
             view.stop_m[k], view.stop_yellow[k], view.signal_m[k] = _first_signal_stop(V, ids[k], horizon_m)
     return view
+
+
+def _sequence_end(V, vid: str, table: LaneTable, sequence, lanepos: float) -> float:
+    """Where the lanes a vehicle can follow from its lane without a change end, as a distance from
+    the start of its lane [m]; inf where they reach its route's last edge (the route ends there, the
+    vehicle does not stop). ``sequence`` is ``getBestLanes``' continuation of the lane: a ramp lane
+    whose acceleration lane ends is one where the route needs no change yet, but the vehicle must be
+    able to stop before that end if the change never comes."""
+    if not sequence:
+        return np.inf
+    last = sequence[-1]
+    index = table.index_of([last])[0]
+    if index < 0:
+        return np.inf
+    edge = last.rsplit("_", 1)[0]
+    if edge == V.getRoute(vid)[-1]:
+        return np.inf
+    distance = V.getDrivingDistance(vid, edge, float(table.length[index]))
+    return lanepos + float(distance) if distance >= 0 else np.inf
 
 
 def _first_signal_stop(V, vid: str, horizon_m: float) -> tuple[float, bool, float]:
