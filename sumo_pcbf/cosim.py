@@ -1258,29 +1258,32 @@ class PcbfController:
             primary[ego[first]] = pairs.other[order[first]]
         return primary
 
-    def _landed_h(self, snap, pairs, geo, lc: IntArray) -> FloatArray:
-        """``h`` of lane-change pairs with the ego where the change puts it: SUMO keeps the lane
-        position, so the ego's centre on the target lane, from that lane's shape. The projection
-        onto the ego's heading is not enough on a curved link: on I-24 a change it allowed came
-        out 0.7 m inside ``R_safe``."""
-        ego = pairs.ego[lc]
-        front, head = self.geometry.locate(snap.route.change_target[ego], snap.lanepos[ego])
-        d = front - 0.5 * snap.length[ego][:, None] * head - self._seen_centre[pairs.other[lc]]
+    def _landed(self, snap, pending: BoolArray) -> tuple[FloatArray, FloatArray]:
+        """Every vehicle's centre and heading (n, 2) where the controlled vehicles perceive them,
+        a pending ego where its change puts it: SUMO keeps the lane position, so its centre on the
+        target lane, from that lane's shape. The projection onto the ego's heading is not enough on
+        a curved link: on I-24 a change it allowed came out 0.7 m inside ``R_safe``."""
+        centre, heading = self._seen_centre.copy(), snap.heading.copy()
+        egos = pending.nonzero()[0]
+        if egos.size:
+            front, head = self.geometry.locate(snap.route.change_target[egos], snap.lanepos[egos])
+            centre[egos] = front - 0.5 * snap.length[egos][:, None] * head
+            heading[egos] = head
+        return centre, heading
+
+    def _landed_h(self, pairs, geo, lc: IntArray, landed_centre: FloatArray) -> FloatArray:
+        """``h`` of lane-change pairs with the ego where the change puts it (:meth:`_landed`)."""
+        d = landed_centre[pairs.ego[lc]] - self._seen_centre[pairs.other[lc]]
         return np.einsum("pk,pk->p", d, d) - geo.r[lc] ** 2
 
-    def _landing_blocked(self, snap, pending: BoolArray) -> BoolArray:
+    def _landing_blocked(self, snap, pending: BoolArray, landed) -> BoolArray:
         """Pending changes that :func:`landing_conflicts` finds unsafe, with the ego where SUMO puts
-        it (same lane position on the target lane) and the others where the ego perceives them."""
+        it and the others where the ego perceives them (``landed``: :meth:`_landed`)."""
         i, j, conflict_now = self._near
         if not (pending[i] | pending[j]).any():
             return np.zeros(len(snap.ids), dtype=bool)
-        egos = pending.nonzero()[0]
-        front, head = self.geometry.locate(snap.route.change_target[egos], snap.lanepos[egos])
-        landed_centre, landed_heading = self._seen_centre.copy(), snap.heading.copy()
-        landed_centre[egos] = front - 0.5 * snap.length[egos][:, None] * head
-        landed_heading[egos] = head
         return landing_conflicts(
-            pending, i, j, conflict_now, snap.centre, landed_centre, landed_heading, snap.width,
+            pending, i, j, conflict_now, snap.centre, landed[0], landed[1], snap.width,
             snap.length, self.r_safe,
         )  # fmt: skip
 
@@ -1317,8 +1320,9 @@ class PcbfController:
         lc = ((pairs.kind == KIND_LANE_CHANGE) & snap.controlled[pairs.ego]).nonzero()[0]
         blocking = self._lc_blocking  # the target-lane neighbours that keep each gate closed
         soft = np.zeros(pairs.ego.size, dtype=bool)  # ... only by a SUMO driver's braking
-        blocking[lc[(geo.h[lc] < 0) | (self._landed_h(snap, pairs, geo, lc) < 0)]] = True
-        landing_blocked = self._landing_blocked(snap, pending)
+        landed = self._landed(snap, pending)  # computed once for both checks
+        blocking[lc[(geo.h[lc] < 0) | (self._landed_h(pairs, geo, lc, landed[0]) < 0)]] = True
+        landing_blocked = self._landing_blocked(snap, pending, landed)
         ahead, behind = lc[pairs.gap_m[lc] > 0], lc[pairs.gap_m[lc] <= 0]
         if ahead.size:
             if self.braking:
