@@ -61,9 +61,17 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._numpy import clip, full, in_sorted
+from ._numpy import clip, full, in_sorted, row_norm
 from .adaptive import StyleTable, pairwise_rows
-from .audit import AuditInput, SafetyAudit, conflict_mask, near_pairs, pair_radius
+from .audit import (
+    LATERAL_MARGIN_M,
+    SAME_WAY_COS,
+    AuditInput,
+    SafetyAudit,
+    conflict_mask,
+    near_pairs,
+    pair_radius,
+)
 from .braking import braking_barrier, braking_rows, pair_inputs, path_cosine, stopping_distance
 from .disturbance import BrakeEvents
 from .estimator import (
@@ -86,7 +94,7 @@ from .pairs import (
 from .pcbf import pad_alphas, pair_rows
 from .safety_filter import C_EPS, FilterProblem, FilterResult, FilterStatus, make_filter
 from .scenario import SUMO_CONTROLLERS, baseline_type_id
-from .stops import can_stop, stop_accel_bound
+from .stops import can_stop, stop_accel_bound, uniform_stop_decel
 
 _RELAXED, _FALLBACK = int(FilterStatus.RELAXED), int(FilterStatus.FALLBACK)
 
@@ -99,9 +107,11 @@ __all__ = ["PcbfController", "StepRecord", "assignment"]
 LC_MODE_STRATEGIC = 513  # strategic changes only, respecting the speed/brake gaps of others
 LC_MODE_ALL = 597
 """Strategic, cooperative, speed-gain and keep-right changes (SUMO's own drivers make all four),
-respecting the speed/brake gaps of others: ``control.lane_changes = "all"``. Measured on the
-default on-ramp at 5600 veh/h and penetration 1.0 with the braking barrier: 4815 veh/h against
-4320 with strategic changes only (the right lane took the whole ramp flow)."""
+respecting the speed/brake gaps of others: ``control.lane_changes = "all"``, the default. The
+route's changes still pass the gate; the others are shut (:data:`LC_MODE_STRATEGIC`) while a
+change would land inside a neighbour's radius (:func:`beside_too_close`). With strategic changes
+only, controlled vehicles stay in the lane their route needs: on the on-ramp the right lane takes
+the whole ramp flow, on I-24 they queue in one lane of a two-lane cross street."""
 LC_MODE_BLOCKED = 0
 SPEED_MODE_TAKEOVER = 32  # no SUMO clamps: the commanded acceleration is realised exactly
 SPEED_MODE_YIELD = 9  # safe speed + right of way: SUMO may slow the command down, never speed it up
@@ -113,6 +123,8 @@ COURTESY_M = 100.0  # [m] a route's change this close to its lane's end is due w
 NEAR_REACH_R_SAFE = 3.0
 FALL_BACK_MIN_MPS = 2.0  # [m/s] a vehicle falls back behind a blocking follower only this fast
 LANE_CHANGE_ROOM_M = 1.0  # [m] extra room the nominal plans where a lane change is to happen
+NEXT_LANE_M = 3.5  # [m] how far sideways a lane change moves a vehicle, at most (SUMO's lanes: 3.2 m)
+VOLUNTARY_MARGIN_M = 1.0  # [m] room beyond the radius a change SUMO's drivers would make must leave
 HANDOVER_MPS = 1.0  # [m/s] a vehicle this slow ...
 HANDOVER_LANE_END_M = 5.0  # [m] ... this close to the end of a lane it must leave, whose change is
 # kept back only by SUMO-driven followers' braking, leaves the change to SUMO's own gap acceptance:
@@ -245,6 +257,7 @@ class _Registry:
         ("lc_mode", np.int64, -1),
         ("speed_mode", np.int64, -1),
         ("speed_now", np.float64, np.nan),
+        ("seen_speed", np.float64, np.nan),  # the speed the controlled vehicles perceived last step
         ("seen_step", np.int64, -1),
         ("prev_pos", np.intp, -1),
         ("prev_pos_step", np.int64, -1),
@@ -384,6 +397,41 @@ def landing_conflicts(
     hit = landed & ~(conflict_now[mine] & (np.einsum("pk,pk->p", d, d) < r2))
     out[a[hit & pending[a]]] = True
     out[b[hit & pending[b]]] = True
+    return out
+
+
+def beside_too_close(
+    i, j, conflict_now, centre, heading, velocity, width, length, r_safe: float, dt: float
+) -> BoolArray:
+    """Vehicles that a lane change toward a vehicle on the next lane over would put inside the
+    pair's radius ``r_ij`` (:func:`~sumo_pcbf.audit.pair_radius`) within the step.
+
+    ``(i, j)`` are the audit's candidate pairs and ``conflict_now`` their conflict mask now; a pair
+    not in conflict, driving the same way, laterally at most one lane (:data:`NEXT_LANE_M`) beyond
+    the conflict limit, is beside. A change puts the two on one line, ``|s|`` apart, where ``s`` is
+    their offset along the mean heading: too close when ``|s|``, now or after the step at the
+    current velocities (n, 2) [m/s] (zero if it changes sign), is below ``r_ij`` plus
+    :data:`VOLUNTARY_MARGIN_M`. SUMO's own gap check for the changes its drivers make (cooperative,
+    speed gain, keep right) asks for the follower's ``minGap``: on I-24 and I-210, with
+    ``lane_changes = "all"``, its changes landed 7.48-7.50 m from a controlled vehicle, against
+    ``R_safe = 7.5`` m. Both vehicles of such a pair are marked (either may be the one to change).
+    """
+    out = np.zeros(len(centre), dtype=bool)
+    free = ~conflict_now
+    a, b = i[free], j[free]
+    e_a, e_b = heading[a], heading[b]
+    same_way = np.einsum("pk,pk->p", e_a, e_b) > SAME_WAY_COS
+    e = e_a + e_b
+    e /= np.maximum(np.sqrt(np.einsum("pk,pk->p", e, e)), 1e-12)[:, None]
+    dx = centre[b] - centre[a]
+    lateral = np.abs(e[:, 0] * dx[:, 1] - e[:, 1] * dx[:, 0])
+    beside = same_way & (lateral < 0.5 * (width[a] + width[b]) + LATERAL_MARGIN_M + NEXT_LANE_M)
+    along = np.einsum("pk,pk->p", dx, e)
+    after = along + np.einsum("pk,pk->p", velocity[b] - velocity[a], e) * dt
+    gap = np.where(along * after <= 0.0, 0.0, np.minimum(np.abs(along), np.abs(after)))
+    close = beside & (gap < pair_radius(r_safe, length[a], length[b]) + VOLUNTARY_MARGIN_M)
+    out[a[close]] = True
+    out[b[close]] = True
     return out
 
 
@@ -708,6 +756,7 @@ class PcbfController:
             snap.red_crossings = obs.red_light_crossings(
                 sim, self.rules, prev_lane, lane, snap.designated, self._signals
             )
+        self._here_before = reg.seen_step[uid] == self.step_index - 1
         reg.lane_now[uid] = lane
         reg.speed_now[uid] = speed
         reg.seen_step[uid] = self.step_index
@@ -815,16 +864,34 @@ class PcbfController:
 
     # -- rows --------------------------------------------------------------------------------
     def _pair_rows(self, snap, pairs: ConflictPairs, geo: PairGeometry, alpha: FloatArray, sel: IntArray):
-        """P-CBF rows of the pairs ``sel`` (their egos' styles, positions as used in h)."""
+        """P-CBF rows of the pairs ``sel`` (their egos' styles, positions as used in h).
+
+        The paper's row takes the neighbour's velocity as constant over the step; the rows' margin
+        (:func:`row_margin`) covers one step of its braking. A pair already inside the rows' radius
+        ``r + margin`` (recovering) whose neighbour braked over the last step gets the neighbour's
+        velocity after one more such step instead, ``|v_j| + dv_j``: that is how far it moves under
+        SUMO's Euler update. Without it, a car that changed lanes 8.3 m behind a leader braking at
+        1.9 m/s^2 in an I-210 ramp queue followed the constant-velocity row 18 cm into ``R_safe``
+        over three steps, each step's misprediction eating what the row had recovered.
+        """
         e_idx, o_idx = pairs.ego[sel], pairs.other[sel]
+        r = geo.r[sel] + self.row_margin
+        velocity_o = self._seen_velocity[o_idx]
+        change = self._seen_speed_change[o_idx]
+        recovering = (geo.distance[sel] < r) & (change < 0.0)
+        if recovering.any():
+            velocity_o = velocity_o.copy()
+            speed = row_norm(velocity_o[recovering])
+            after = np.maximum(speed + change[recovering], 0.0)
+            velocity_o[recovering] *= (after / np.maximum(speed, 1e-12))[:, None]
         return pair_rows(
             geo.x_i[sel],
             snap.velocity[e_idx],
             snap.heading[e_idx],
             geo.x_j[sel],
-            self._seen_velocity[o_idx],
+            velocity_o,
             alpha[e_idx],
-            geo.r[sel] + self.row_margin,
+            r,
             self.dt,
         )
 
@@ -962,13 +1029,15 @@ class PcbfController:
         """Distance [m] to the nearest point each vehicle must stop before (inf: none).
 
         A red signal always; a yellow one when the vehicle can still stop at its hardest braking
-        (otherwise it goes: stopping would not make it any safer); a green one when the vehicle
-        could not clear the junction behind it (its leader stands, or crawls, less than its own
-        length plus :data:`CLEAR_M` beyond the stop line); the end of a lane the route must leave
-        while the change is not done.
+        ``a_min``, or when it could not reach the line before the signal turns red at its speed
+        but can still stop at its vType's emergency deceleration (:meth:`_goes_at_yellow`); a
+        green one when the vehicle could not clear the junction behind it (its leader stands, or
+        crawls, less than its own length plus :data:`CLEAR_M` beyond the stop line); the end of a
+        lane the route must leave while the change is not done.
         """
         route = snap.route
         self._lane_end_stop = np.zeros(len(snap.ids), dtype=bool)
+        self._signal_stop_m = full(len(snap.ids), np.inf)
         if route is None:
             return full(len(snap.ids), np.inf)
         stop = route.stop_m.copy()
@@ -978,12 +1047,44 @@ class PcbfController:
         yellow = route.stop_yellow & np.isfinite(stop)
         if yellow.any():
             k = yellow.nonzero()[0]
-            decel = -self.registry.a_min[snap.uid[k]]
-            go = ~can_stop(snap.speed[k], stop[k], decel, self.dt, self.ballistic)
-            stop[k[go]] = np.inf
+            stop[k[self._goes_at_yellow(snap, k, stop[k], route.yellow_left_s[k])]] = np.inf
+        self._signal_stop_m = stop
         lane_end = route.lane_end_m - LANE_END_MARGIN_M
         self._lane_end_stop = np.isfinite(lane_end) & (lane_end < stop)
         return np.where(self._lane_end_stop, lane_end, stop)
+
+    def _stop_decel(self, snap, stopping: IntArray, stop_m: FloatArray) -> FloatArray:
+        """Braking [m/s^2] > 0 the stop rows of vehicles ``stopping`` assume from the next step on.
+
+        ``-a_min``; before a signal that binds, the constant braking that stops exactly at the
+        line where ``-a_min`` is too late (a red seen late, a yellow :meth:`_goes_at_yellow` stops
+        for), up to the vType's emergency deceleration: a red is not to be crossed while the
+        vehicle can still stop (:meth:`_filter` lowers its bound to match).
+        """
+        uid = snap.uid[stopping]
+        decel = -self.registry.a_min[uid]
+        at_signal = self._signal_stop_m[stopping] <= stop_m[stopping]
+        if at_signal.any():
+            k = stopping[at_signal]
+            need = uniform_stop_decel(snap.speed[k], stop_m[k], self.dt, self.ballistic)
+            decel[at_signal] = np.clip(need, decel[at_signal], self.registry.emergency_decel[uid[at_signal]])
+        return decel
+
+    def _goes_at_yellow(self, snap, k: IntArray, stop: FloatArray, left_s: FloatArray) -> BoolArray:
+        """Whether vehicles ``k`` before a yellow signal go on (else they stop, ``stop`` [m] ahead).
+
+        A vehicle goes when it cannot stop at ``a_min`` and either reaches the stop line at its
+        speed before the signal switches (``left_s`` [s] from now) or could not stop even at its
+        vType's emergency deceleration. Going only because braking at ``a_min`` is too late was
+        not enough on I-24: a car 82 m from the line at 32.8 m/s went, SUMO's right of way slowed
+        it on the way, and it crossed 2 s into red; it could have stopped at ``a_min`` 1.2 s
+        earlier, when it would already have arrived after the switch.
+        """
+        uid, speed = snap.uid[k], snap.speed[k]
+        go = ~can_stop(speed, stop, -self.registry.a_min[uid], self.dt, self.ballistic)
+        late = stop + STOP_LINE_MARGIN_M > speed * left_s
+        hard = can_stop(speed, stop, self.registry.emergency_decel[uid], self.dt, self.ballistic)
+        return go & ~(late & hard)
 
     def _junction_blocked(self, snap, pairs: ConflictPairs, signal_m: FloatArray) -> BoolArray:
         """Vehicles before a signal whose leader stands (below :data:`CRAWL_MPS`) less than their
@@ -1048,8 +1149,10 @@ class PcbfController:
         if snap.route is not None:
             stop_m = np.minimum(stop_m, snap.route.sequence_end_m - LANE_END_MARGIN_M)
         stopping = (controlled & np.isfinite(stop_m)).nonzero()[0]
+        self._stop_braking = full(n, 0.0)
         if stopping.size:
-            decel = -self.registry.a_min[snap.uid[stopping]]
+            decel = self._stop_decel(snap, stopping, stop_m)
+            self._stop_braking[stopping] = decel
             bound = stop_accel_bound(snap.speed[stopping], stop_m[stopping], decel, self.dt, self.ballistic)
             row_veh.append(local[stopping])
             row_c.append(np.ones(stopping.size))
@@ -1311,6 +1414,12 @@ class PcbfController:
         open_ = np.zeros(n, dtype=bool)
         self._lc_blocking = np.zeros(pairs.ego.size, dtype=bool)
         self._lc_handover = np.zeros(n, dtype=bool)
+        if self.lc_mode == LC_MODE_ALL:
+            i, j, conflict_now = self._near
+            self._voluntary_shut = beside_too_close(
+                i, j, conflict_now, self._seen_centre, snap.heading, self._seen_velocity, snap.width,
+                snap.length, self.r_safe, self.dt,
+            )  # fmt: skip
         if not pending.any():
             return pending, open_
         reg, uid = self.registry, snap.uid
@@ -1412,6 +1521,9 @@ class PcbfController:
         inside = (snap.lane >= 0) & self._internal_lane[np.maximum(snap.lane, 0)]
         shut |= inside & ~(pending & lc_open)
         want = np.where(shut, LC_MODE_BLOCKED, self.lc_mode)
+        if self.lc_mode == LC_MODE_ALL:
+            # SUMO's drivers' changes only where they keep every pair outside its radius.
+            want = np.where(~shut & self._voluntary_shut, LC_MODE_STRATEGIC, want)
         change = (snap.controlled & (reg.lc_mode[uid] != want)).nonzero()[0]
         V = sim.vehicle
         for k in change.tolist():
@@ -1515,6 +1627,10 @@ class PcbfController:
             worst = self.registry.emergency_decel[snap.uid]
             self._seen_margin = self.observation.margin_m(seen.age, self.dt, worst)
             self._sent = (seen.sent_centre, seen.sent_speed, seen.sent_ok)
+        reg, uid = self.registry, snap.uid
+        seen_speed = row_norm(self._seen_velocity)
+        self._seen_speed_change = np.where(self._here_before, seen_speed - reg.seen_speed[uid], 0.0)
+        reg.seen_speed[uid] = seen_speed
         if not self.estimate:
             return
         # Each vehicle's message speeds by step (NaN: lost), for the speed after a sampled step
@@ -1544,6 +1660,7 @@ class PcbfController:
         reg, uid = self.registry, snap.uid
         a_nom = self._nominal(snap, pairs, pending, stop_m, yielding)
         a_lo, a_hi = reg.a_min[uid[ci]], reg.a_max[uid[ci]]
+        a_lo = np.minimum(a_lo, -self._stop_braking[ci])  # a signal's stop row may brake harder
         if self._braking_rows.size and self.braking_ego == "emergency":
             a_lo = self._emergency_bounds(uid[ci], a_lo, row_veh, row_c, row_d)
         self._a_lo_used = a_lo  # what the record reports as the vehicle's lower bound

@@ -306,9 +306,10 @@ class ControlConfig:
             it: ``"emergency"`` (its vType's emergencyDecel) or ``"comfortable"`` (never more
             than its usual limit, the stricter assumption).
         lane_changes: Which lane changes SUMO's lane-change model may make for a controlled
-            vehicle: ``"route"`` (only those its route needs, through the plugin's gate) or
-            ``"all"`` (also cooperative, speed-gain and keep-right changes, as SUMO's drivers
-            make them, with SUMO's own gap checks).
+            vehicle: ``"all"`` (the changes its route needs, through the plugin's gate, and the
+            cooperative, speed-gain and keep-right changes SUMO's drivers make, with SUMO's own
+            gap checks, shut while a change would land inside a neighbour's radius) or
+            ``"route"`` (only the changes its route needs).
     """
 
     controller: str
@@ -324,7 +325,7 @@ class ControlConfig:
     vtypes: tuple[str, ...] = ()
     barrier: str = "distance"
     braking_ego: str = "emergency"
-    lane_changes: str = "route"
+    lane_changes: str = "all"
 
 
 @dataclass(frozen=True)
@@ -914,7 +915,7 @@ _SCHEMA = _Table(
                 "vtypes": _Key(_name_list("vType id"), ()),
                 "barrier": _Key(_string(choices=BARRIERS), "distance"),
                 "braking_ego": _Key(_string(choices=BRAKING_EGO), "emergency"),
-                "lane_changes": _Key(_string(choices=("route", "all")), "route"),
+                "lane_changes": _Key(_string(choices=("route", "all")), "all"),
             }
         ),
         "nominal": _Table(

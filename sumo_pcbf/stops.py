@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 
 FloatArray = NDArray[np.float64]
 
-__all__ = ["can_stop", "stop_accel_bound", "stop_speed"]
+__all__ = ["can_stop", "stop_accel_bound", "stop_speed", "uniform_stop_decel"]
 
 
 def stop_speed(
@@ -59,3 +59,19 @@ def stop_accel_bound(
 def can_stop(speed: ArrayLike, dist: ArrayLike, decel: ArrayLike, dt: float, ballistic: bool = False):
     """Whether braking at ``decel`` from now on still stops before the point (the row is feasible)."""
     return stop_accel_bound(speed, dist, decel, dt, ballistic) >= -np.asarray(decel, dtype=np.float64) - 1e-9
+
+
+def uniform_stop_decel(speed: ArrayLike, dist: ArrayLike, dt: float, ballistic: bool = False) -> FloatArray:
+    """The constant deceleration ``b`` [m/s^2], from this step on, that stops exactly at the point.
+
+    With ``u = v - b dt`` the module's condition holds with equality: Euler
+    ``b^2 dt^2 + 2 d b - v^2 = 0``, so ``b = (sqrt(d^2 + v^2 dt^2) - d) / dt^2``; ballistic
+    ``b = v^2 / (2 d)``. Any larger ``b`` stops before the point (:func:`can_stop` holds for it).
+    """
+    v = np.asarray(speed, dtype=np.float64)
+    d = np.maximum(np.asarray(dist, dtype=np.float64), 1e-9)
+    if ballistic:
+        return v * v / (2.0 * d)
+    # d (sqrt(1 + x) - 1) / dt^2 with x = (v dt / d)^2, in the form that keeps its digits for small x.
+    x = (v * dt / d) ** 2
+    return d * x / (np.sqrt(1.0 + x) + 1.0) / (dt * dt)

@@ -658,7 +658,33 @@ def _short_accel_lane() -> _Plan:
 
 
 # Cases a single test builds (not run by every parametrised road-case test).
-EXTRA_CASES: tuple[str, ...] = ("short_accel_lane",)
+def _yellow_dilemma() -> _Plan:
+    """One car at 33 m/s on a 120 km/h road towards a signal 700 m on (green 18 s, yellow 2 s, red
+    30 s): the yellow comes on about 106 m before the line, closer than its stop at 4.5 m/s^2
+    (121 m) and farther than it covers in the yellow's 2 s (66 m). Going on would cross about
+    1 s into red; it can stop at 5.1 m/s^2, within its emergencyDecel (9)."""
+    plan = _Plan("yellow_dilemma", duration_s=60.0)
+    plan.vtypes["car"] = {**CAR, "speedFactor": 1.0, "sigma": 0.0}
+    plan.node("start", 0.0, 0.0)
+    plan.node("signal", 700.0, 0.0, "traffic_light", tl="signal")
+    plan.node("end", 1000.0, 0.0)
+    plan.edge("approach", "start", "signal", 1, 33.34)
+    plan.edge("beyond", "signal", "end", 1, 33.34)
+    plan.connect("approach", "beyond", 0, 0)
+    plan.tls_ids.append("signal")
+    plan.tll += [
+        '    <tlLogic id="signal" type="static" programID="0" offset="0">',
+        '        <phase duration="18" state="G"/>',
+        '        <phase duration="2" state="y"/>',
+        '        <phase duration="30" state="r"/>',
+        "    </tlLogic>",
+        '    <connection from="approach" to="beyond" fromLane="0" toLane="0" tl="signal" linkIndex="0"/>',
+    ]
+    plan.flow(_Flow("car", "car", ("approach", "beyond"), 0.0, 60.0, 0, 33.0, number=1))
+    return plan
+
+
+EXTRA_CASES: tuple[str, ...] = ("short_accel_lane", "yellow_dilemma")
 
 _PLANS = {
     "diverge_queue": _diverge_queue,
@@ -670,6 +696,7 @@ _PLANS = {
     "trucks": _trucks,
     "weave_short_exit": _weave_short_exit,
     "short_accel_lane": _short_accel_lane,
+    "yellow_dilemma": _yellow_dilemma,
 }
 assert tuple(_PLANS) == CASES + EXTRA_CASES
 

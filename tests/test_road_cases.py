@@ -73,6 +73,17 @@ def test_red_light_stops_every_controlled_vehicle(tmp_path):
     assert ramp and max(float(t["waitingTime"]) for t in ramp) > 1.0  # someone waited at red
 
 
+def test_a_car_that_would_reach_a_yellow_signal_after_red_stops_for_it(tmp_path):
+    """The yellow comes on where the car can neither stop at a_min nor reach the line before red
+    (tests/netcases.py, yellow_dilemma): it stops, braking harder than a_min but within its
+    emergencyDecel (going on, the rule before, crossed the line on red)."""
+    case, s, _checks, trips = _run_case("yellow_dilemma", 1.0, tmp_path)
+    assert case.tls_ids and s["stop_row_steps"] > 0
+    assert s["red_light_violations"] == 0
+    assert s["emergency_stops"] == 0 and s["collisions"] == 0
+    assert float(trips[0]["waitingTime"]) > 20.0  # it waited through the red
+
+
 @pytest.mark.parametrize("handover", [True, False])
 def test_standing_at_an_acceleration_lanes_end_hands_the_change_to_sumo(handover, tmp_path, monkeypatch):
     """Controlled ramp cars among SUMO's drivers on a 90 m acceleration lane beside a dense lane:

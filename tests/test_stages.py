@@ -18,9 +18,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sumo_pcbf.audit import pair_radius
+from sumo_pcbf.audit import conflict_mask, pair_radius
 from sumo_pcbf.cosim import (
     ROW_MARGIN_M,
+    beside_too_close,
     braking_gap,
     courtesy_passed_on,
     landing_conflicts,
@@ -559,3 +560,37 @@ def test_lane_keys_and_neighbours(nets):
     assert [int(rules.right[k]) for k in m2] == [-1, m2[0], m2[1]]
     assert int(rules.left[lane("r1_0")]) == -1 and int(rules.right[lane("r1_0")]) == -1
     assert int(rules.lane_key[m2[0]]) ^ int(rules.lane_key[m2[2]]) == 0b10
+
+
+# --- beside_too_close ------------------------------------------------------------------------------
+def _beside(along_m: float, lateral_m: float = 3.2, rear_faster_mps: float = 0.0, angle_deg: float = 0.0):
+    """A car at x = 0 on lane 0 and one ``along_m`` ahead, ``lateral_m`` to the side (heading turned
+    by ``angle_deg``), the rear one ``rear_faster_mps`` faster; 0.4 s steps, R_safe 7.5 m."""
+    a = math.radians(angle_deg)
+    heading = np.array([[1.0, 0.0], [math.cos(a), math.sin(a)]])
+    centre = np.array([[0.0, 0.0], [along_m, lateral_m]])
+    velocity = np.array([[20.0 + rear_faster_mps, 0.0], [20.0 * math.cos(a), 20.0 * math.sin(a)]])
+    i, j = np.array([0]), np.array([1])
+    conflict = conflict_mask(centre, heading, np.full(2, 1.8), i, j)
+    return beside_too_close(
+        i, j, conflict, centre, heading, velocity, np.full(2, 1.8), np.full(2, 5.0), 7.5, 0.4
+    ).tolist()  # fmt: skip
+
+
+def test_a_car_beside_within_the_radius_and_margin_shuts_changes_for_both():
+    assert _beside(7.0) == [True, True]  # a change either way would land 7.0 m from the other
+    assert _beside(8.4) == [True, True]  # 8.4 < 7.5 + 1.0 m of margin
+    assert _beside(-3.0) == [True, True]
+
+
+def test_a_car_beside_far_enough_or_two_lanes_over_leaves_changes_open():
+    assert _beside(9.0) == [False, False]
+    assert _beside(0.0, lateral_m=6.4) == [False, False]  # the change would land one lane away
+    assert _beside(0.0, lateral_m=0.0) == [False, False]  # one lane: the pair is in conflict already
+    assert _beside(0.0, angle_deg=180.0) == [False, False]  # the other way
+
+
+def test_the_gap_one_step_ahead_counts():
+    """9 m ahead now, the rear car 10 m/s faster: 5 m after the 0.4 s step."""
+    assert _beside(9.0, rear_faster_mps=10.0) == [True, True]
+    assert _beside(9.0, rear_faster_mps=-10.0) == [False, False]  # the gap opens

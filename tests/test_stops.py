@@ -18,7 +18,7 @@ import pytest
 from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
-from sumo_pcbf.stops import can_stop, stop_accel_bound, stop_speed
+from sumo_pcbf.stops import can_stop, stop_accel_bound, stop_speed, uniform_stop_decel
 
 SPEED = st.floats(0.0, 70.0, allow_nan=False)
 DIST = st.floats(0.0, 300.0, allow_nan=False)
@@ -194,3 +194,29 @@ def test_bound_grows_with_distance(v, d, b, dt, ballistic):
     near = float(stop_accel_bound(v, d, b, dt, ballistic))
     far = float(stop_accel_bound(v, d + 1.0, b, dt, ballistic))
     assert far >= near - 1e-12
+
+
+# --- uniform_stop_decel ----------------------------------------------------------------------------
+@settings(max_examples=200, deadline=None)
+@given(v=st.floats(0.5, 70.0), d=st.floats(0.5, 300.0), dt=DT, ballistic=st.booleans())
+def test_uniform_stop_decel_is_the_braking_whose_row_is_tight(v, d, dt, ballistic):
+    """Braking at b = uniform_stop_decel from now on is exactly what the row allows at that b (the
+    bound is -b), so it can stop, and 1 % less braking cannot; the simulated stop keeps the point
+    (exactly so under the ballistic update, where the vehicle does not reach it within this step)."""
+    b = float(uniform_stop_decel(v, d, dt, ballistic))
+    assume(b > 1e-3)
+    assert float(stop_accel_bound(v, d, b, dt, ballistic)) == pytest.approx(-b, rel=1e-9, abs=1e-9)
+    assert bool(can_stop(v, d, b * (1.0 + 1e-9) + 1e-12, dt, ballistic))
+    assert not bool(can_stop(v, d, 0.99 * b, dt, ballistic))
+    if ballistic:
+        assume(v * dt <= 2.0 * d)
+        assert ballistic_distance(v, -b, b, dt) == pytest.approx(d, abs=1e-6)
+    else:
+        assert euler_distance(v, -b, b, dt) <= d + 1e-7
+
+
+def test_uniform_stop_decel_named_case():
+    """33.6 m/s, 108 m before the line, 0.4 s steps (Euler): b^2 dt^2 + 2 d b - v^2 = 0 gives
+    b = (sqrt(108^2 + 13.44^2) - 108) / 0.16 = 5.2066 m/s^2 (v^2 / 2d = 5.2267 without the step)."""
+    assert float(uniform_stop_decel(33.6, 108.0, 0.4)) == pytest.approx(5.20659, abs=1e-5)
+    assert float(uniform_stop_decel(33.6, 108.0, 0.4, ballistic=True)) == pytest.approx(33.6**2 / 216.0)

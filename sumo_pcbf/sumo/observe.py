@@ -69,6 +69,7 @@ class RouteView:
     changes_left: IntArray  # lane changes the route needs from this lane (0: none)
     stop_m: FloatArray  # distance to the first closed link ahead [m] (inf: none)
     stop_yellow: BoolArray  # that link is yellow: stop only if the vehicle still can
+    yellow_left_s: FloatArray  # time until that yellow signal switches (to red) [s] (inf: none)
     signal_m: FloatArray  # distance to the first signal ahead, whatever its state [m] (inf: none)
 
 
@@ -181,6 +182,7 @@ def route_view(
         changes_left=np.zeros(n, dtype=np.intp),
         stop_m=full(n, np.inf),
         stop_yellow=np.zeros(n, dtype=bool),
+        yellow_left_s=full(n, np.inf),
         signal_m=full(n, np.inf),
     )
     if ctrl.size == 0:
@@ -232,8 +234,12 @@ def route_view(
         view.changes_left[k] = np.abs(reg.best_offset[uid[k]])
     # Signals ahead that are not green, on lanes that approach one.
     if rules.tls_ids:
+        next_switch = sim.trafficlight.getNextSwitch
         for k in ctrl[rules.approach[lane_c]].tolist():
-            view.stop_m[k], view.stop_yellow[k], view.signal_m[k] = _first_signal_stop(V, ids[k], horizon_m)
+            view.stop_m[k], tls, view.signal_m[k] = _first_signal_stop(V, ids[k], horizon_m)
+            if tls:
+                view.stop_yellow[k] = True
+                view.yellow_left_s[k] = next_switch(tls) - snap.time_s
     return view
 
 
@@ -256,27 +262,28 @@ def _sequence_end(V, vid: str, table: LaneTable, sequence, lanepos: float) -> fl
     return lanepos + float(distance) if distance >= 0 else np.inf
 
 
-def _first_signal_stop(V, vid: str, horizon_m: float) -> tuple[float, bool, float]:
-    """Distance [m] to the first signal ahead within the horizon that is not green, whether it is
-    yellow (inf, False: none), and the distance to the first signal whatever its state [m]."""
+def _first_signal_stop(V, vid: str, horizon_m: float) -> tuple[float, str, float]:
+    """Distance [m] to the first signal ahead within the horizon that is not green, the signal's id
+    where it is yellow ("" where it is red, or there is none: inf), and the distance to the first
+    signal whatever its state [m]."""
     first = np.inf
-    for _tls, _link, dist, state in V.getNextTLS(vid):
+    for tls, _link, dist, state in V.getNextTLS(vid):
         if dist > horizon_m:
             break
         first = min(first, float(dist))
         if state in RED_STATES:
-            return float(dist), False, first
+            return float(dist), "", first
         if state in YELLOW_STATES:
-            return float(dist), True, first
+            return float(dist), tls, first
         if state == PERMISSIVE_GREEN:
             # A permissive turn yields to oncoming traffic inside the junction, at the end of its
             # first internal lane: with a foe approaching, that is a stop point.
             for link in V.getNextLinks(vid):
                 if link[5] == PERMISSIVE_GREEN and not link[1]:
                     if link[3]:
-                        return float(dist) + float(link[7]), False, first
+                        return float(dist) + float(link[7]), "", first
                     break
-    return np.inf, False, first
+    return np.inf, "", first
 
 
 def red_light_crossings(
