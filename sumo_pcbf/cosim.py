@@ -38,16 +38,19 @@ and right of way): SUMO may slow the P-CBF command down there, never speed it up
 traffic is resolved by SUMO's junction model as for its own drivers. ``StepRecord.yielding`` says
 which vehicles were in a yield zone.
 
-Lane changes stay with SUMO (lane-change mode 513: strategic changes only, respecting others'
-gaps). A controlled vehicle whose route needs a lane change (``getBestLanes``) may change only while
-both target-lane neighbours are at ``h >= 0`` (longitudinally) and their rows admit a comfortable
-acceleration, with the ego placed where the change puts it (:meth:`PcbfController._landed_h`);
-while the change is pending, the target lane's leader is a leader of the nominal (the vehicle falls
-in behind it instead of waiting at the lane end), and the point where the lane stops serving the
-route is a stop point. Once the change is *due* (:data:`LOOK_AHEAD_S` per change before the lane's
-end) a vehicle blocked by the target lane's follower falls back behind it, and a controlled
-follower lets in a vehicle near its lane's end or one that must cross several lanes. SUMO's
-``lcStrategic`` is :data:`LC_STRATEGIC` for controlled vehicles.
+Lane changes stay with SUMO (lane-change mode 597: strategic, cooperative, speed-gain and keep-right
+changes, respecting others' gaps, as for SUMO's drivers; 513, strategic only, with
+``control.lane_changes = "route"`` and while a change would land inside a neighbour's radius,
+:func:`beside_too_close`). A controlled vehicle whose route needs a lane change (``getBestLanes``)
+may change only while both target-lane neighbours are at ``h >= 0`` (longitudinally) and their rows
+admit a comfortable acceleration, with the ego placed where the change puts it
+(:meth:`PcbfController._landed_h`); while the change is pending, the target lane's leader is a
+leader of the nominal (the vehicle falls in behind it instead of waiting at the lane end), and the
+point where the lane stops serving the route is a stop point. Once the change is *due*
+(:data:`LOOK_AHEAD_S` per change before the lane's end) a vehicle blocked by the target lane's
+follower falls back behind it, and a controlled follower lets in a vehicle near its lane's end or
+one that must cross several lanes. SUMO's ``lcStrategic`` is :data:`LC_STRATEGIC` for controlled
+vehicles.
 """
 
 from __future__ import annotations
@@ -1075,10 +1078,9 @@ class PcbfController:
 
         A vehicle goes when it cannot stop at ``a_min`` and either reaches the stop line at its
         speed before the signal switches (``left_s`` [s] from now) or could not stop even at its
-        vType's emergency deceleration. Going only because braking at ``a_min`` is too late was
-        not enough on I-24: a car 82 m from the line at 32.8 m/s went, SUMO's right of way slowed
-        it on the way, and it crossed 2 s into red; it could have stopped at ``a_min`` 1.2 s
-        earlier, when it would already have arrived after the switch.
+        vType's emergency deceleration. Going whenever braking at ``a_min`` is too late was not
+        enough on I-24: a car about 80 m from the line at 33 m/s, 1.4 s before the switch, went on,
+        SUMO's right of way slowed it on the way, and it crossed 2.2 s into red.
         """
         uid, speed = snap.uid[k], snap.speed[k]
         go = ~can_stop(speed, stop, -self.registry.a_min[uid], self.dt, self.ballistic)

@@ -26,10 +26,12 @@ def _start(out: Path, *extra: str) -> subprocess.Popen:
     return subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
-def _wait_until_running(proc: subprocess.Popen, out: Path, timeout_s: float = 60.0) -> None:
-    """Until the run is inside its loop (it flushed a first trajectory part), then 3 s more."""
+def _wait_until_running(
+    proc: subprocess.Popen, out: Path, timeout_s: float = 60.0, tables: tuple[str, ...] = ("trajectories",)
+) -> None:
+    """Until the run is inside its loop (it flushed a first part of each of ``tables``), then 3 s more."""
     deadline = time.monotonic() + timeout_s
-    while not list((out / "trajectories.parts").glob("part-*.parquet")):
+    while not all(list((out / f"{name}.parts").glob("part-*.parquet")) for name in tables):
         assert proc.poll() is None, proc.communicate()
         assert time.monotonic() < deadline
         time.sleep(0.1)
@@ -59,7 +61,9 @@ def test_sigkill_leaves_running_status_and_readable_parts(tmp_path):
     out = tmp_path / "run"
     # Every leader is an estimation target too: estimates are updated often enough to be flushed.
     proc = _start(out, "--set", 'estimator.targets="all"')
-    _wait_until_running(proc, out)
+    # The first estimate comes a few minutes into the run (194 s of simulated time on the default
+    # scenario): wait for its part as well as the trajectories'.
+    _wait_until_running(proc, out, tables=("trajectories", "estimates"))
     proc.send_signal(signal.SIGKILL)
     proc.communicate(timeout=60)
     assert json.loads((out / "summary.json").read_text())["status"] == "running"

@@ -21,6 +21,7 @@ from hypothesis import strategies as st
 from sumo_pcbf.audit import conflict_mask, pair_radius
 from sumo_pcbf.cosim import (
     ROW_MARGIN_M,
+    PcbfController,
     beside_too_close,
     braking_gap,
     courtesy_passed_on,
@@ -594,3 +595,22 @@ def test_the_gap_one_step_ahead_counts():
     """9 m ahead now, the rear car 10 m/s faster: 5 m after the 0.4 s step."""
     assert _beside(9.0, rear_faster_mps=10.0) == [True, True]
     assert _beside(9.0, rear_faster_mps=-10.0) == [False, False]  # the gap opens
+
+
+# --- the yellow rule ---------------------------------------------------------------------------------
+def test_going_at_yellow_only_when_the_line_comes_before_red_or_no_stop_is_left():
+    """33 m/s, 0.4 s steps, a_min -4.5, emergencyDecel 9 (Euler: stopping takes v dt + v^2 / 2b,
+    134 m at 4.5 and 74 m at 9). 150 m: it stops at a_min. 100 m with 2 s of yellow left: it would
+    reach the line 1 s into red and can still stop at 9, so it stops. 60 m with 2 s left: it is
+    through before red, it goes. 40 m with 0.5 s left: too late for either, it goes."""
+    n = 4
+    self = SimpleNamespace(
+        registry=SimpleNamespace(a_min=np.full(n, -4.5), emergency_decel=np.full(n, 9.0)),
+        dt=0.4,
+        ballistic=False,
+    )
+    snap = SimpleNamespace(uid=np.arange(n), speed=np.full(n, 33.0))
+    stop = np.array([150.0, 100.0, 60.0, 40.0]) - 0.5  # the stop point lies 0.5 m before the line
+    left = np.array([2.0, 2.0, 2.0, 0.5])
+    go = PcbfController._goes_at_yellow(self, snap, np.arange(n), stop, left)
+    assert go.tolist() == [False, False, True, True]
