@@ -3,7 +3,8 @@
 A step works on arrays of tens of vehicles, where numpy's Python-level wrappers cost more than
 the arithmetic: ``np.clip`` is about 2.6 us against 0.7 us for the ufunc beneath it, and
 ``np.linalg.norm(x, axis=-1)`` 3.5 us against 1.5 us for the sum it computes, ``np.full`` about
-twice what an empty array and its ``fill`` cost.
+twice what an empty array and its ``fill`` cost, ``np.einsum("pk,pk->p", a, b)`` about 1.6 times
+the product and sum it does.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ try:  # the clip ufunc that np.clip ends in (numpy >= 2: numpy._core; 1.x: numpy
 except ImportError:  # pragma: no cover - numpy 1.x
     from numpy.core.umath import clip as _clip_ufunc
 
-__all__ = ["clip", "full", "in_sorted", "row_norm"]
+__all__ = ["clip", "full", "in_sorted", "row_dot", "row_norm"]
 
 
 def clip(x, lo, hi):
@@ -26,6 +27,12 @@ def clip(x, lo, hi):
 def row_norm(x: np.ndarray) -> np.ndarray:
     """``np.linalg.norm(x, axis=-1)`` of a real array: the same sum, without the wrapper."""
     return np.sqrt(np.add.reduce(x * x, axis=-1))
+
+
+def row_dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``np.einsum("...k,...k->...", a, b)`` of real arrays: the same products and sums (bit for
+    bit), without einsum's parsing."""
+    return np.add.reduce(a * b, axis=-1)
 
 
 def full(shape, fill_value, dtype=None) -> np.ndarray:

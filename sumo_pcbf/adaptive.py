@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._numpy import full
+from ._numpy import full, row_dot
 from .pcbf import kappa, pad_alphas, validate_alpha
 
 FloatArray = NDArray[np.float64]
@@ -53,8 +53,8 @@ def pairwise_rows(
     """
     dx = np.asarray(x_i, dtype=np.float64) - np.asarray(x_j, dtype=np.float64)
     e = np.asarray(heading_i, dtype=np.float64)
-    h = np.einsum("...k,...k->...", dx, dx) - np.asarray(r_safe, dtype=np.float64) ** 2
-    c = -2.0 * dt * np.einsum("...k,...k->...", dx, e)
+    h = row_dot(dx, dx) - np.asarray(r_safe, dtype=np.float64) ** 2
+    c = -2.0 * dt * row_dot(dx, e)
     d = kappa(alpha_i, h) - kappa(alpha_j, h)
     return c, d
 

@@ -49,11 +49,12 @@ Python except over the (rare) unsafe pairs.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ._numpy import row_norm
+from ._numpy import row_dot, row_norm
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -66,9 +67,11 @@ __all__ = [
     "SAME_WAY_COS",
     "AuditFigures",
     "AuditInput",
+    "PairFrame",
     "SafetyAudit",
     "conflict_mask",
     "near_pairs",
+    "pair_frame",
     "pair_radius",
 ]
 
@@ -111,6 +114,27 @@ def near_pairs(centre: FloatArray, reach: float) -> tuple[IntArray, IntArray]:
     return np.minimum(i, j), np.maximum(i, j)
 
 
+class PairFrame(NamedTuple):
+    """Pairs ``(i, j)`` in their common frame: whether they drive the same way, their unit mean
+    heading (p, 2), the centre offset ``dx = x_j - x_i`` (p, 2) [m] and its signed part across the
+    mean heading [m]. Computed once per step and shared by the checks on the same candidates."""
+
+    same_way: BoolArray
+    mean: FloatArray
+    dx: FloatArray
+    signed: FloatArray
+
+
+def pair_frame(centre: FloatArray, heading: FloatArray, i: IntArray, j: IntArray) -> PairFrame:
+    """The :class:`PairFrame` of pairs ``(i, j)`` from centres (n, 2) [m] and unit headings (n, 2)."""
+    e_i, e_j = heading[i], heading[j]
+    same_way = row_dot(e_i, e_j) > SAME_WAY_COS
+    mean = e_i + e_j
+    mean /= np.maximum(row_norm(mean), 1e-12)[:, None]
+    dx = centre[j] - centre[i]
+    return PairFrame(same_way, mean, dx, mean[:, 0] * dx[:, 1] - mean[:, 1] * dx[:, 0])
+
+
 def conflict_mask(
     centre: FloatArray,
     heading: FloatArray,
@@ -120,20 +144,17 @@ def conflict_mask(
     velocity: FloatArray | None = None,
     lookahead_s: float = 0.0,
     both: bool = False,
+    frame: PairFrame | None = None,
 ) -> BoolArray | tuple[BoolArray, BoolArray]:
     """Whether pairs ``(i, j)`` drive the same way with laterally overlapping bodies (module docstring).
 
     With ``velocity`` (n, 2) [m/s] and ``lookahead_s`` > 0, also the pairs whose lateral offset,
     closing at its current rate, would overlap within ``lookahead_s`` [s]: two roads that converge
     (a ramp drawn alongside a motorway) become a pair before their vehicles are side by side.
-    ``both``: return ``(now, with_lookahead)`` from one pass.
+    ``both``: return ``(now, with_lookahead)`` from one pass. ``frame``: the pairs'
+    :func:`pair_frame`, when the caller has it already.
     """
-    e_i, e_j = heading[i], heading[j]
-    same_way = np.einsum("pk,pk->p", e_i, e_j) > SAME_WAY_COS
-    mean = e_i + e_j
-    mean /= np.maximum(row_norm(mean), 1e-12)[:, None]
-    dx = centre[j] - centre[i]
-    signed = mean[:, 0] * dx[:, 1] - mean[:, 1] * dx[:, 0]
+    same_way, mean, _, signed = pair_frame(centre, heading, i, j) if frame is None else frame
     lateral = np.abs(signed)
     limit = 0.5 * (width[i] + width[j]) + LATERAL_MARGIN_M
     now = same_way & (lateral < limit)
@@ -269,7 +290,7 @@ class SafetyAudit:
         keep = conflict & (s.controlled[i] | s.controlled[j])
         i, j = i[keep], j[keep]
         dx = s.centre[i] - s.centre[j]
-        dist = np.sqrt(np.einsum("pk,pk->p", dx, dx))
+        dist = np.sqrt(row_dot(dx, dx))
         r = pair_radius(self.r_safe, s.length[i], s.length[j])
         h = dist * dist - r * r
         # Figures over pairs within the audit's own reach, whatever reach the candidates had.

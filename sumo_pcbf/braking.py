@@ -88,6 +88,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._numpy import row_dot
 from .pcbf import kappa
 
 FloatArray = NDArray[np.float64]
@@ -177,13 +178,13 @@ def pair_inputs(centre_e, velocity_e, centre_o, velocity_o, r) -> PairInputs:
     distance: ``|x_o' - x_e'| >= (x_o' - x_e') . u``.
     """
     dx = np.asarray(centre_o, dtype=np.float64) - np.asarray(centre_e, dtype=np.float64)
-    dist = np.sqrt(np.einsum("pk,pk->p", dx, dx))
+    dist = np.sqrt(row_dot(dx, dx))
     unit = dx / np.maximum(dist, 1e-9)[:, None]
     cosines, speeds = [], []
     for velocity in (velocity_e, velocity_o):
         v = np.asarray(velocity, dtype=np.float64)
-        speed = np.sqrt(np.einsum("pk,pk->p", v, v))
-        along = np.einsum("pk,pk->p", v, unit)
+        speed = np.sqrt(row_dot(v, v))
+        along = row_dot(v, unit)
         cosines.append(np.clip(np.where(speed > 0, along / np.maximum(speed, 1e-12), 1.0), 0.0, 1.0))
         speeds.append(speed)
     return PairInputs(dist - np.asarray(r, dtype=np.float64), speeds[0], speeds[1], cosines[0], cosines[1])
@@ -204,8 +205,8 @@ def path_cosine(cos_o, displacement, line, stop) -> FloatArray:
     cos_o = np.asarray(cos_o, dtype=np.float64)
     line = np.asarray(line, dtype=np.float64)
     stop = np.asarray(stop, dtype=np.float64)
-    unit = line / np.maximum(np.sqrt(np.einsum("pk,pk->p", line, line)), 1e-9)[:, None]
-    along = np.einsum("pk,pk->p", np.asarray(displacement, dtype=np.float64), unit)
+    unit = line / np.maximum(np.sqrt(row_dot(line, line)), 1e-9)[:, None]
+    along = row_dot(np.asarray(displacement, dtype=np.float64), unit)
     with np.errstate(divide="ignore", invalid="ignore"):
         share = np.where(stop > 1e-6, along / stop, cos_o)
     return np.minimum(cos_o, np.clip(share, 0.0, 1.0))

@@ -64,15 +64,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._numpy import clip, full, in_sorted, row_norm
+from ._numpy import clip, full, in_sorted, row_dot, row_norm
 from .adaptive import StyleTable, pairwise_rows
 from .audit import (
     LATERAL_MARGIN_M,
-    SAME_WAY_COS,
     AuditInput,
+    PairFrame,
     SafetyAudit,
     conflict_mask,
     near_pairs,
+    pair_frame,
     pair_radius,
 )
 from .braking import braking_barrier, braking_rows, pair_inputs, path_cosine, stopping_distance
@@ -395,21 +396,22 @@ def landing_conflicts(
     r2 = pair_radius(r_safe, length[a], length[b]) ** 2
     d = landed_centre[a] - landed_centre[b]
     landed = conflict_mask(landed_centre, landed_heading, width, a, b)
-    landed &= np.einsum("pk,pk->p", d, d) < r2
+    landed &= row_dot(d, d) < r2
     d = centre[a] - centre[b]
-    hit = landed & ~(conflict_now[mine] & (np.einsum("pk,pk->p", d, d) < r2))
+    hit = landed & ~(conflict_now[mine] & (row_dot(d, d) < r2))
     out[a[hit & pending[a]]] = True
     out[b[hit & pending[b]]] = True
     return out
 
 
 def beside_too_close(
-    i, j, conflict_now, centre, heading, velocity, width, length, r_safe: float, dt: float
+    i, j, conflict_now, frame: PairFrame, velocity, width, length, r_safe: float, dt: float
 ) -> BoolArray:
     """Vehicles that a lane change toward a vehicle on the next lane over would put inside the
     pair's radius ``r_ij`` (:func:`~sumo_pcbf.audit.pair_radius`) within the step.
 
-    ``(i, j)`` are the audit's candidate pairs and ``conflict_now`` their conflict mask now; a pair
+    ``(i, j)`` are the audit's candidate pairs, ``conflict_now`` their conflict mask now and
+    ``frame`` their :func:`~sumo_pcbf.audit.pair_frame` (from the centres the egos see); a pair
     not in conflict, driving the same way, laterally at most one lane (:data:`NEXT_LANE_M`) beyond
     the conflict limit, is beside. A change puts the two on one line, ``|s|`` apart, where ``s`` is
     their offset along the mean heading: too close when ``|s|``, now or after the step at the
@@ -419,18 +421,14 @@ def beside_too_close(
     ``lane_changes = "all"``, its changes landed 7.48-7.50 m from a controlled vehicle, against
     ``R_safe = 7.5`` m. Both vehicles of such a pair are marked (either may be the one to change).
     """
-    out = np.zeros(len(centre), dtype=bool)
-    free = ~conflict_now
+    out = np.zeros(len(width), dtype=bool)
+    free = (~conflict_now).nonzero()[0]
     a, b = i[free], j[free]
-    e_a, e_b = heading[a], heading[b]
-    same_way = np.einsum("pk,pk->p", e_a, e_b) > SAME_WAY_COS
-    e = e_a + e_b
-    e /= np.maximum(np.sqrt(np.einsum("pk,pk->p", e, e)), 1e-12)[:, None]
-    dx = centre[b] - centre[a]
-    lateral = np.abs(e[:, 0] * dx[:, 1] - e[:, 1] * dx[:, 0])
-    beside = same_way & (lateral < 0.5 * (width[a] + width[b]) + LATERAL_MARGIN_M + NEXT_LANE_M)
-    along = np.einsum("pk,pk->p", dx, e)
-    after = along + np.einsum("pk,pk->p", velocity[b] - velocity[a], e) * dt
+    e, dx = frame.mean[free], frame.dx[free]
+    lateral = np.abs(frame.signed[free])
+    beside = frame.same_way[free] & (lateral < 0.5 * (width[a] + width[b]) + LATERAL_MARGIN_M + NEXT_LANE_M)
+    along = row_dot(dx, e)
+    after = along + row_dot(velocity[b] - velocity[a], e) * dt
     gap = np.where(along * after <= 0.0, 0.0, np.minimum(np.abs(along), np.abs(after)))
     close = beside & (gap < pair_radius(r_safe, length[a], length[b]) + VOLUNTARY_MARGIN_M)
     out[a[close]] = True
@@ -459,13 +457,13 @@ def pair_geometry(
     if projected.any():
         e = heading[ego[projected]]
         dx = x_i[projected] - x_j[projected]
-        along = np.einsum("pk,pk->p", dx, e)
+        along = row_dot(dx, e)
         x_j[projected] = x_i[projected] - along[:, None] * e
     r = pair_radius(r_safe, length[ego], length[other])
     if margin is not None:
         r = r + margin
     dx = x_i - x_j
-    dist = np.sqrt(np.einsum("pk,pk->p", dx, dx))
+    dist = np.sqrt(row_dot(dx, dx))
     return PairGeometry(x_i, x_j, r, dist, dist * dist - r * r)
 
 
@@ -495,11 +493,11 @@ def with_near_leaders(pairs: ConflictPairs, snap: Any, i: IntArray, j: IntArray)
         return pairs
     ego = np.concatenate([i, j])
     other = np.concatenate([j, i])
-    along = np.einsum("pk,pk->p", snap.front[other] - snap.front[ego], snap.heading[ego])
+    along = row_dot(snap.front[other] - snap.front[ego], snap.heading[ego])
     # Who is ahead is decided along the pair's mean heading, so that of two vehicles side by side
     # on converging lanes exactly one yields (each one's own heading could call the other ahead).
     mean = snap.heading[ego] + snap.heading[other]
-    ahead_mean = np.einsum("pk,pk->p", snap.centre[other] - snap.centre[ego], mean)
+    ahead_mean = row_dot(snap.centre[other] - snap.centre[ego], mean)
     ahead_mean = np.where(ahead_mean == 0, (other > ego).astype(float), ahead_mean)
     new = snap.controlled[ego] & (ahead_mean > 0) & (along > 0)
     if not new.any():
@@ -816,7 +814,8 @@ class PcbfController:
         pairs = with_route_leaders(pairs, snap.route)
         reach = max(NEAR_REACH_R_SAFE * self.r_safe, self.audit.reach(snap.length))
         i, j = near_pairs(snap.centre, reach)
-        now = conflict_mask(snap.centre, snap.heading, snap.width, i, j)
+        self._near_frame = pair_frame(snap.centre, snap.heading, i, j)
+        now = conflict_mask(snap.centre, snap.heading, snap.width, i, j, frame=self._near_frame)
         self._near = (i, j, now)  # the audit's candidates
         # Vehicles on lanes that overlap somewhere (a ramp drawn alongside a motorway, the
         # branches of a diverge) are pairs before their bodies overlap. Two vehicles on one line
@@ -950,7 +949,7 @@ class PcbfController:
         gap, v_e, v_o, b_e, b_o, cos_e, cos_o = (np.array(x, dtype=np.float64, copy=True) for x in inputs)
         k, m = sel[merge], merge.nonzero()[0]
         e_idx, o_idx = pairs.ego[k], pairs.other[k]
-        seen_shift = np.einsum("pk,pk->p", centre_o[m] - snap.centre[o_idx], snap.heading[o_idx])
+        seen_shift = row_dot(centre_o[m] - snap.centre[o_idx], snap.heading[o_idx])
         along = pairs.gap_m[k] + seen_shift + 0.5 * (snap.length[e_idx] - snap.length[o_idx])
         gap[m] = along - radius[m]
         cos_e[m], cos_o[m] = 1.0, 1.0
@@ -1005,7 +1004,7 @@ class PcbfController:
         gap, v_e, v_o, b_e, b_o, cos_e, cos_o = self._merge_along(
             snap, pairs, sel, true_geo.x_j[sel], radius, inputs
         )
-        c = np.einsum("pk,pk->p", true_geo.x_j[sel] - true_geo.x_i[sel], snap.heading[e_idx])
+        c = row_dot(true_geo.x_j[sel] - true_geo.x_i[sel], snap.heading[e_idx])
         ahead = self._braking_ahead(pairs, sel, c)
         h = braking_barrier(gap, v_e, v_o, np.minimum(b_e, b_o), b_o, cos_e, cos_o, self.dt, self.ballistic)
         # Pairs behind keep the paper's barrier (its sign is what the set is).
@@ -1379,7 +1378,7 @@ class PcbfController:
     def _landed_h(self, pairs, geo, lc: IntArray, landed_centre: FloatArray) -> FloatArray:
         """``h`` of lane-change pairs with the ego where the change puts it (:meth:`_landed`)."""
         d = landed_centre[pairs.ego[lc]] - self._seen_centre[pairs.other[lc]]
-        return np.einsum("pk,pk->p", d, d) - geo.r[lc] ** 2
+        return row_dot(d, d) - geo.r[lc] ** 2
 
     def _landing_blocked(self, snap, pending: BoolArray, landed) -> BoolArray:
         """Pending changes that :func:`landing_conflicts` finds unsafe, with the ego where SUMO puts
@@ -1418,9 +1417,12 @@ class PcbfController:
         self._lc_handover = np.zeros(n, dtype=bool)
         if self.lc_mode == LC_MODE_ALL:
             i, j, conflict_now = self._near
+            frame = self._near_frame
+            if self._seen_centre is not snap.centre:  # the egos see others elsewhere
+                frame = pair_frame(self._seen_centre, snap.heading, i, j)
             self._voluntary_shut = beside_too_close(
-                i, j, conflict_now, self._seen_centre, snap.heading, self._seen_velocity, snap.width,
-                snap.length, self.r_safe, self.dt,
+                i, j, conflict_now, frame, self._seen_velocity, snap.width, snap.length, self.r_safe,
+                self.dt,
             )  # fmt: skip
         if not pending.any():
             return pending, open_
@@ -1970,7 +1972,7 @@ class PcbfController:
             obs.position_noise_m,
             obs.speed_noise_mps,
         )
-        behind = np.einsum("pk,pk->p", g.x_j - g.x_i, prev.heading[j_rep]) <= 0
+        behind = row_dot(g.x_j - g.x_i, prev.heading[j_rep]) <= 0
         return samples, behind, r_rows - g.r
 
     def _release_departed(self) -> None:

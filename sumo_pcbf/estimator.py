@@ -67,7 +67,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._numpy import full, in_sorted, row_norm
+from ._numpy import full, in_sorted, row_dot, row_norm
 from .braking import braking_rows, pair_inputs
 
 FloatArray = NDArray[np.float64]
@@ -151,19 +151,19 @@ def style_samples(
     e_j = np.asarray(heading_j, dtype=np.float64)
     v_next = np.asarray(v_j, dtype=np.float64) + np.asarray(a_j, dtype=np.float64)[..., None] * dt * e_j
     v_k = np.asarray(v_k, dtype=np.float64)
-    dist2 = np.einsum("...k,...k->...", dx, dx)
+    dist2 = row_dot(dx, dx)
     h = dist2 - np.asarray(r_safe, dtype=np.float64) ** 2
-    y = -2.0 * np.einsum("...k,...k->...", dx, v_next - v_k)
+    y = -2.0 * row_dot(dx, v_next - v_k)
     dist = np.sqrt(dist2)
     scale = 2.0 * dist * (row_norm(v_next) + row_norm(v_k))
     if not (position_noise_m > 0 or speed_noise_mps > 0):
         return StyleSamples(h, y, scale)
     g = v_next - v_k
     sx2, sv2 = float(position_noise_m) ** 2, float(speed_noise_mps) ** 2
-    along = np.einsum("...k,...k->...", dx, e_j)
-    var_y = 4.0 * sx2 * np.einsum("...k,...k->...", g, g) + 4.0 * sv2 * along**2
+    along = row_dot(dx, e_j)
+    var_y = 4.0 * sx2 * row_dot(g, g) + 4.0 * sv2 * along**2
     var_h = 4.0 * sx2 * dist**2
-    cov_yh = -4.0 * sx2 * np.einsum("...k,...k->...", dx, g)
+    cov_yh = -4.0 * sx2 * row_dot(dx, g)
     return StyleSamples(h, y, scale, var_y, var_h, cov_yh)
 
 
@@ -200,9 +200,7 @@ def braking_style_samples(
     """
     x_j = np.asarray(x_j, dtype=np.float64)
     e_j = np.asarray(heading_j, dtype=np.float64)
-    speed = np.sqrt(
-        np.einsum("...k,...k->...", np.asarray(v_j, dtype=np.float64), np.asarray(v_j, dtype=np.float64))
-    )
+    speed = np.sqrt(row_dot(np.asarray(v_j, dtype=np.float64), np.asarray(v_j, dtype=np.float64)))
     after = speed + np.asarray(a_j, dtype=np.float64) * dt
     b_k = np.asarray(decel_k, dtype=np.float64)
     a_lo = -np.minimum(np.asarray(decel_j, dtype=np.float64), b_k)

@@ -34,6 +34,8 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._numpy import row_dot
+
 FloatArray = NDArray[np.float64]
 
 __all__ = [
@@ -99,7 +101,7 @@ def kappa(alpha: ArrayLike, h: ArrayLike) -> FloatArray:
 def barrier(x_i: ArrayLike, x_j: ArrayLike, r_safe: ArrayLike) -> FloatArray:
     """``h = ||x_i - x_j||^2 - R_safe^2`` [m^2] for positions of shape ``(..., 2)`` [m]."""
     dx = np.asarray(x_i, dtype=np.float64) - np.asarray(x_j, dtype=np.float64)
-    return np.einsum("...k,...k->...", dx, dx) - np.asarray(r_safe, dtype=np.float64) ** 2
+    return row_dot(dx, dx) - np.asarray(r_safe, dtype=np.float64) ** 2
 
 
 def pad_alphas(alphas: Sequence[ArrayLike], q: int | None = None) -> FloatArray:
@@ -150,9 +152,9 @@ def pair_rows(
     dx = np.asarray(x_i, dtype=np.float64) - np.asarray(x_j, dtype=np.float64)
     dv = np.asarray(v_i, dtype=np.float64) - np.asarray(v_j, dtype=np.float64)
     e = np.asarray(heading_i, dtype=np.float64)
-    h = np.einsum("...k,...k->...", dx, dx) - np.asarray(r_safe, dtype=np.float64) ** 2
-    hdot_free = 2.0 * np.einsum("...k,...k->...", dx, dv)
-    c = -2.0 * dt * np.einsum("...k,...k->...", dx, e)
+    h = row_dot(dx, dx) - np.asarray(r_safe, dtype=np.float64) ** 2
+    hdot_free = 2.0 * row_dot(dx, dv)
+    c = -2.0 * dt * row_dot(dx, e)
     d = hdot_free + kappa(alpha_i, h)
     return PairRows(c=c, d=d, h=h, hdot_free=hdot_free)
 

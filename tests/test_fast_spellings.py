@@ -13,7 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from sumo_pcbf._numpy import clip, full, in_sorted, row_norm
+from sumo_pcbf._numpy import clip, full, in_sorted, row_dot, row_norm
 from sumo_pcbf.adaptive import StyleTable
 from sumo_pcbf.estimator import _row_median
 
@@ -101,3 +101,15 @@ def test_full_is_np_full(n, value, dtype):
     assert ours.dtype == theirs.dtype and ours.shape == theirs.shape
     assert np.array_equal(ours, theirs, equal_nan=ours.dtype.kind == "f")
     assert full((n, 2), value, dtype).shape == (n, 2)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    shape=st.sampled_from([(0, 2), (1, 2), (7, 2), (40, 2), (3, 5, 2), (6, 1)]),
+    data=st.data(),
+)
+def test_row_dot_is_the_einsum_of_rows(shape, data):
+    a = data.draw(hnp.arrays(np.float64, shape, elements=finite))
+    b = data.draw(hnp.arrays(np.float64, shape, elements=finite))
+    assert np.array_equal(row_dot(a, b), np.einsum("...k,...k->...", a, b))
+    assert np.array_equal(row_dot(a[::2], b[::2]), np.einsum("...k,...k->...", a[::2], b[::2]))

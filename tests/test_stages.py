@@ -18,7 +18,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sumo_pcbf.audit import conflict_mask, pair_radius
+from sumo_pcbf.audit import conflict_mask, pair_frame, pair_radius
 from sumo_pcbf.cosim import (
     ROW_MARGIN_M,
     PcbfController,
@@ -573,8 +573,9 @@ def _beside(along_m: float, lateral_m: float = 3.2, rear_faster_mps: float = 0.0
     velocity = np.array([[20.0 + rear_faster_mps, 0.0], [20.0 * math.cos(a), 20.0 * math.sin(a)]])
     i, j = np.array([0]), np.array([1])
     conflict = conflict_mask(centre, heading, np.full(2, 1.8), i, j)
+    frame = pair_frame(centre, heading, i, j)
     return beside_too_close(
-        i, j, conflict, centre, heading, velocity, np.full(2, 1.8), np.full(2, 5.0), 7.5, 0.4
+        i, j, conflict, frame, velocity, np.full(2, 1.8), np.full(2, 5.0), 7.5, 0.4
     ).tolist()  # fmt: skip
 
 
