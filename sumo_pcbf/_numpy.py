@@ -4,7 +4,8 @@ A step works on arrays of tens of vehicles, where numpy's Python-level wrappers 
 the arithmetic: ``np.clip`` is about 2.6 us against 0.7 us for the ufunc beneath it, and
 ``np.linalg.norm(x, axis=-1)`` 3.5 us against 1.5 us for the sum it computes, ``np.full`` about
 twice what an empty array and its ``fill`` cost, ``np.einsum("pk,pk->p", a, b)`` about 1.6 times
-the product and sum it does.
+the product and sum it does. For the same reason the step tests ``if np.count_nonzero(mask)``
+(0.5 us) rather than ``if mask.any()`` (2 us, through numpy's Python-level reduction wrapper).
 """
 
 from __future__ import annotations
@@ -35,10 +36,17 @@ def row_dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.add.reduce(a * b, axis=-1)
 
 
+_PYTHON_SCALAR_DTYPES = {float: np.dtype(np.float64), bool: np.dtype(np.bool_)}
+
+
 def full(shape, fill_value, dtype=None) -> np.ndarray:
     """``np.full(shape, fill_value, dtype)`` for a scalar ``fill_value`` (the dtype, when not
     given, is the value's own, as numpy infers it)."""
-    out = np.empty(shape, dtype=np.asarray(fill_value).dtype if dtype is None else dtype)
+    if dtype is None:
+        dtype = _PYTHON_SCALAR_DTYPES.get(type(fill_value))  # a dtype is falsy: no ``or`` here
+    if dtype is None:
+        dtype = np.asarray(fill_value).dtype
+    out = np.empty(shape, dtype=dtype)
     out.fill(fill_value)
     return out
 

@@ -278,7 +278,7 @@ class SafetyAudit:
         here_before = self._seen[uid] == self._step - 1
         f.red_light_violations += int(s.red_crossings)
         # Realised deceleration over the last step, from SUMO's speeds.
-        if (here_before & s.controlled).any():
+        if np.count_nonzero(here_before & s.controlled):
             k = (here_before & s.controlled).nonzero()[0]
             accel = (s.speed[k] - self._speed[uid[k]]) / self.dt
             f.emergency_stops += int(np.count_nonzero(accel < -s.emergency_decel[k] - 1e-6))
@@ -295,7 +295,7 @@ class SafetyAudit:
         h = dist * dist - r * r
         # Figures over pairs within the audit's own reach, whatever reach the candidates had.
         both = s.controlled[i] & s.controlled[j] & (dist < self.reach(s.length))
-        if both.any():
+        if np.count_nonzero(both):
             f.min_pair_distance_m = min(f.min_pair_distance_m, float(dist[both].min()))
             f.min_pair_h_m2 = min(f.min_pair_h_m2, float(h[both].min()))
         unsafe = (h < -H_TOL).nonzero()[0]
@@ -345,9 +345,9 @@ class SafetyAudit:
         self._stand_since[uid] = since
         waited = np.where(np.isfinite(since), s.time_s - since, 0.0)
         f = self.figures
-        if s.controlled.any():
+        if np.count_nonzero(s.controlled):
             f.max_standing_s = max(f.max_standing_s, float(waited[s.controlled].max()))
-        if (~s.controlled).any():
+        if np.count_nonzero(~s.controlled):
             f.max_standing_s_sumo = max(f.max_standing_s_sumo, float(waited[~s.controlled].max()))
 
     def finish(self, time_s: float) -> AuditFigures:
@@ -365,7 +365,7 @@ class SafetyAudit:
         """Whether each pair existed one step ago, in conflict (it was then in the safe set)."""
         both_here = here_before[i] & here_before[j]
         out = np.zeros(i.size, dtype=bool)
-        if both_here.any():
+        if np.count_nonzero(both_here):
             ui, uj = s.uid[i[both_here]], s.uid[j[both_here]]
             centre = np.concatenate([self._centre[ui], self._centre[uj]])
             heading = np.concatenate([self._heading[ui], self._heading[uj]])

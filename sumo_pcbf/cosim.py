@@ -365,7 +365,7 @@ def courtesy_passed_on(pairs: ConflictPairs, courtesy: BoolArray, controlled, le
     follower = pairs.other[first]
     lo, hi = np.searchsorted(owner, follower, "left"), np.searchsorted(owner, follower, "right")
     count = hi - lo
-    if not count.any():
+    if not np.count_nonzero(count):
         return empty
     at = fol[np.repeat(lo, count) + np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)]
     merger = np.repeat(pairs.ego[first], count)
@@ -390,7 +390,7 @@ def landing_conflicts(
     """
     out = np.zeros(pending.size, dtype=bool)
     mine = pending[i] | pending[j]
-    if not mine.any():
+    if not np.count_nonzero(mine):
         return out
     a, b = i[mine], j[mine]
     r2 = pair_radius(r_safe, length[a], length[b]) ** 2
@@ -454,7 +454,7 @@ def pair_geometry(
     """
     x_i = centre[ego]
     x_j = (centre if centre_other is None else centre_other)[other].copy()
-    if projected.any():
+    if np.count_nonzero(projected):
         e = heading[ego[projected]]
         dx = x_i[projected] - x_j[projected]
         along = row_dot(dx, e)
@@ -500,7 +500,7 @@ def with_near_leaders(pairs: ConflictPairs, snap: Any, i: IntArray, j: IntArray)
     ahead_mean = row_dot(snap.centre[other] - snap.centre[ego], mean)
     ahead_mean = np.where(ahead_mean == 0, (other > ego).astype(float), ahead_mean)
     new = snap.controlled[ego] & (ahead_mean > 0) & (along > 0)
-    if not new.any():
+    if not np.count_nonzero(new):
         return pairs
     ego, other, along = ego[new], other[new], along[new]
     n = len(snap.ids)
@@ -508,7 +508,7 @@ def with_near_leaders(pairs: ConflictPairs, snap: Any, i: IntArray, j: IntArray)
     lead = pairs.kind == KIND_LEADER
     known = np.unique(pairs.ego[lead].astype(np.int64) * n + pairs.other[lead])
     fresh = ~np.isin(ego.astype(np.int64) * n + other, known)
-    if not fresh.any():
+    if not np.count_nonzero(fresh):
         return pairs
     ego, other, along = ego[fresh], other[fresh], along[fresh]
     return _sorted_pairs(
@@ -525,7 +525,7 @@ def with_route_leaders(pairs: ConflictPairs, route: Any) -> ConflictPairs:
     The lane table cannot follow a route past a diverge (or past more than one short line); SUMO's
     ``getLeader`` can. Pairs stay ordered by (ego, kind, other).
     """
-    if route is None or not route.asked_leader.any():
+    if route is None or not np.count_nonzero(route.asked_leader):
         return pairs
     drop = (pairs.kind == KIND_LEADER) & route.asked_leader[pairs.ego]
     ego = (route.leader >= 0).nonzero()[0]
@@ -850,7 +850,7 @@ class PcbfController:
         primary = self._primary_partner(pairs, n)
         partner_alpha = None
         adapting = controlled & (primary >= 0) & reg.adapts[uid]
-        if self.adaptive and self.estimate and adapting.any():
+        if self.adaptive and self.estimate and np.count_nonzero(adapting):
             egos = adapting.nonzero()[0]
             slots = self.estimator.slots(uid[egos], uid[primary[egos]])
             conv = self.estimator.converged(slots)
@@ -881,7 +881,7 @@ class PcbfController:
         velocity_o = self._seen_velocity[o_idx]
         change = self._seen_speed_change[o_idx]
         recovering = (geo.distance[sel] < r) & (change < 0.0)
-        if recovering.any():
+        if np.count_nonzero(recovering):
             velocity_o = velocity_o.copy()
             speed = row_norm(velocity_o[recovering])
             after = np.maximum(speed + change[recovering], 0.0)
@@ -926,7 +926,7 @@ class PcbfController:
         # with a one-point shape) say nothing of the path: the heading stands for it there.
         on_lane = lane >= 0
         on_lane[on_lane] = self.geometry.shape_scale[lane[on_lane]] > 0.5
-        if not on_lane.any():
+        if not np.count_nonzero(on_lane):
             return p.cos_o
         k = on_lane.nonzero()[0]
         o = o_idx[k]
@@ -944,7 +944,7 @@ class PcbfController:
         ``centre_o`` is where the ego sees the other: its error along the other's heading moves
         the other's distance to the merge point."""
         merge = pairs.kind[sel] == KIND_MERGE
-        if not merge.any():
+        if not np.count_nonzero(merge):
             return inputs
         gap, v_e, v_o, b_e, b_o, cos_e, cos_o = (np.array(x, dtype=np.float64, copy=True) for x in inputs)
         k, m = sel[merge], merge.nonzero()[0]
@@ -1047,7 +1047,7 @@ class PcbfController:
         stop[blocked] = np.minimum(stop[blocked], route.signal_m[blocked])
         stop -= STOP_LINE_MARGIN_M
         yellow = route.stop_yellow & np.isfinite(stop)
-        if yellow.any():
+        if np.count_nonzero(yellow):
             k = yellow.nonzero()[0]
             stop[k[self._goes_at_yellow(snap, k, stop[k], route.yellow_left_s[k])]] = np.inf
         self._signal_stop_m = stop
@@ -1066,7 +1066,7 @@ class PcbfController:
         uid = snap.uid[stopping]
         decel = -self.registry.a_min[uid]
         at_signal = self._signal_stop_m[stopping] <= stop_m[stopping]
-        if at_signal.any():
+        if np.count_nonzero(at_signal):
             k = stopping[at_signal]
             need = uniform_stop_decel(snap.speed[k], stop_m[k], self.dt, self.ballistic)
             decel[at_signal] = np.clip(need, decel[at_signal], self.registry.emergency_decel[uid[at_signal]])
@@ -1092,7 +1092,7 @@ class PcbfController:
         own length plus :data:`CLEAR_M` beyond the stop line: entering would block the junction."""
         n = len(snap.ids)
         near = np.isfinite(signal_m)
-        if not near.any():
+        if not np.count_nonzero(near):
             return np.zeros(n, dtype=bool)
         lead = ((pairs.kind == KIND_LEADER) & (pairs.gap_m > 0) & near[pairs.ego]).nonzero()[0]
         e, o = pairs.ego[lead], pairs.other[lead]
@@ -1136,7 +1136,7 @@ class PcbfController:
                 # paper's, and its safety row after all others. Merge partners behind keep the
                 # paper's row (the one ahead may still speed up to stay clear of them).
                 ahead = self._braking_ahead(pairs, ri, c)
-                if ahead.any():
+                if np.count_nonzero(ahead):
                     brk = self._braking_pair_rows(snap, pairs, geo, alpha, ri[ahead])
                     c, d = c.copy(), d.copy()
                     c[ahead], d[ahead] = brk.c, brk.d
@@ -1236,7 +1236,7 @@ class PcbfController:
         e, o, gap_ff = pairs.ego[ahead], pairs.other[ahead], pairs.gap_m[ahead]
         floor, extra = full(ahead.size, -np.inf), np.zeros(ahead.size)
         changing = (pairs.kind == KIND_LANE_CHANGE) & pending[pairs.ego]
-        if changing.any():
+        if np.count_nonzero(changing):
             more = self._lane_change_leaders(snap, pairs, changing)
             e, o, gap_ff, floor, extra = (
                 np.concatenate(x) for x in zip((e, o, gap_ff, floor, extra), more, strict=True)
@@ -1269,7 +1269,7 @@ class PcbfController:
             )
             np.minimum.at(a_follow, e, np.maximum(acc, floor))
         stopping = np.isfinite(stop_m)
-        if stopping.any():
+        if np.count_nonzero(stopping):
             k = stopping.nonzero()[0]
             gap = stop_m[k]
             # A stop point is a standing leader (as above, the time gap covers its braking distance).
@@ -1358,7 +1358,8 @@ class PcbfController:
         if sel.size:
             order = sel[np.lexsort((np.abs(pairs.gap_m[sel]), pairs.ego[sel]))]
             ego = pairs.ego[order]
-            first = np.r_[True, ego[1:] != ego[:-1]]
+            first = np.ones(ego.size, dtype=bool)
+            first[1:] = ego[1:] != ego[:-1]
             primary[ego[first]] = pairs.other[order[first]]
         return primary
 
@@ -1384,7 +1385,7 @@ class PcbfController:
         """Pending changes that :func:`landing_conflicts` finds unsafe, with the ego where SUMO puts
         it and the others where the ego perceives them (``landed``: :meth:`_landed`)."""
         i, j, conflict_now = self._near
-        if not (pending[i] | pending[j]).any():
+        if not np.count_nonzero(pending[i] | pending[j]):
             return np.zeros(len(snap.ids), dtype=bool)
         return landing_conflicts(
             pending, i, j, conflict_now, snap.centre, landed[0], landed[1], snap.width,
@@ -1424,7 +1425,7 @@ class PcbfController:
                 i, j, conflict_now, frame, self._seen_velocity, snap.width, snap.length, self.r_safe,
                 self.dt,
             )  # fmt: skip
-        if not pending.any():
+        if not np.count_nonzero(pending):
             return pending, open_
         reg, uid = self.registry, snap.uid
         # Share of the hardest braking a change may ask of the ego and of the follower: half, and
@@ -1691,7 +1692,7 @@ class PcbfController:
         hi = full(a_lo.size, np.inf)
         np.minimum.at(hi, veh[ahead], d[ahead] / c[ahead])
         need = hi < a_lo
-        if not need.any():
+        if not np.count_nonzero(need):
             return a_lo
         self.counters["emergency_brakings"] += int(np.count_nonzero(need))
         return np.where(need, -self.registry.emergency_decel[uid_ci], a_lo)
@@ -1842,7 +1843,7 @@ class PcbfController:
         if self.scenario.estimator.targets == "all":
             watched |= p.kind == KIND_LEADER
         obs_mask = reg.controlled[prev.uid[p.ego]] & watched
-        if not obs_mask.any():
+        if not np.count_nonzero(obs_mask):
             return
         # Partners of each target: its LEADER and MERGE pairs, from lanes and positions alone.
         g_pairs = prev.partners

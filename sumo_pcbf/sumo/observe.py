@@ -150,7 +150,9 @@ def read_motion(sim: ModuleType, ids: list[str]) -> tuple[FloatArray, FloatArray
     front = np.array(list(map(fast(sim, "vehicle", "getPosition"), ids)), dtype=np.float64).reshape(n, 2)
     angle = np.fromiter(map(fast(sim, "vehicle", "getAngle"), ids), dtype=np.float64, count=n)
     angle = np.radians(90.0 - angle)
-    heading = np.column_stack((np.cos(angle), np.sin(angle)))
+    heading = np.empty((n, 2))
+    np.cos(angle, out=heading[:, 0])
+    np.sin(angle, out=heading[:, 1])
     return speed, lanepos, front, heading
 
 
@@ -204,7 +206,7 @@ def route_view(
     # Lane changes the route needs: cached per (vehicle, lane), asked when the vehicle enters a lane.
     uid_c = uid[ctrl]
     stale = reg.best_lane[uid_c] != lane_c
-    if stale.any():
+    if np.count_nonzero(stale):
         for k in ctrl[stale].tolist():
             offset, length, sequence = 0, np.inf, ()
             lane_id = table.lane_ids[lane[k]]
@@ -227,7 +229,7 @@ def route_view(
     view.sequence_end_m[ctrl] = reg.best_sequence_end[uid_c] - lanepos[ctrl]
     target = reg.best_target[uid_c]
     changing = target >= 0
-    if changing.any():
+    if np.count_nonzero(changing):
         k = ctrl[changing]
         view.change_target[k] = target[changing]
         view.lane_end_m[k] = reg.best_length[uid[k]] - lanepos[k]
