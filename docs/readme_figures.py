@@ -20,7 +20,9 @@ Each block, its source, and the command that writes the source:
   scenarios/studies/brake_test.toml --out DIR`` (then copied into ``docs/brake_test``);
 - ``bench-core``: ``docs/bench/core.json``, by ``benchmarks/bench_core.py --json docs/bench/core.json``;
 - ``bench-cosim``: ``docs/bench/cosim.json``, by ``benchmarks/bench_cosim.py --no-profile --json
-  docs/bench/cosim.json``.
+  docs/bench/cosim.json``;
+- ``bench-default``: ``docs/bench/default.json``, by ``benchmarks/bench_default.py --baseline 4cd030e
+  --pairs 16 --json docs/bench/default.json``.
 """
 
 from __future__ import annotations
@@ -176,6 +178,38 @@ def bench_core() -> list[str]:
     return lines
 
 
+def bench_default() -> list[str]:
+    doc = _load_json(DOCS / "bench" / "default.json")
+    base, now, wall = doc["baseline"], doc["checkout"], doc["wall"]
+
+    def median(name: str, key: str) -> str:
+        values = sorted(doc[key][name])
+        mid = len(values) // 2
+        return f"{(values[mid] if len(values) % 2 else 0.5 * (values[mid - 1] + values[mid])):.2f}"
+
+    if wall["pair_ratio_q3"] <= 1.10:
+        verdict = "met"
+    elif wall["pair_ratio_q1"] > 1.10:
+        verdict = "**not met**"
+    else:
+        verdict = "**not shown**: the quartiles of the pair ratios straddle 1.10"
+    return [
+        f"({doc['machine']}; {doc['pairs']} pairs of default runs, {base}'s and {now}'s one after "
+        "the other)",
+        "",
+        f"| | {base} | {now} |",
+        "|---|---:|---:|",
+        f"| wall [s], median | {median('baseline', 'wall_s')} | {median('now', 'wall_s')} |",
+        f"| CPU [s], median | {median('baseline', 'cpu_s')} | {median('now', 'cpu_s')} |",
+        f"| vehicle-steps | {doc['vehicle_steps']['baseline']} | {doc['vehicle_steps']['now']} |",
+        "",
+        f"Target: the default run within 10 % of the wall time of {base}: {verdict} (per pair, "
+        f"{now} / {base}: median {wall['median_of_pair_ratios']:.3f}, quartiles "
+        f"{wall['pair_ratio_q1']:.3f}-{wall['pair_ratio_q3']:.3f}; ratio of the medians "
+        f"{wall['ratio_of_medians']:.3f}).",
+    ]
+
+
 def bench_cosim() -> list[str]:
     doc = _load_json(DOCS / "bench" / "cosim.json")
     paired = doc.get("pair_chunk") or 0
@@ -289,6 +323,7 @@ GENERATORS = {
     "brake-test": brake_test,
     "bench-core": bench_core,
     "bench-cosim": bench_cosim,
+    "bench-default": bench_default,
 }
 
 
