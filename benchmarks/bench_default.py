@@ -52,7 +52,8 @@ def _timed_run(tree: Path, out: Path, cpu: int) -> tuple[float, float, int]:
 def _checkout() -> str:
     """This checkout's commit, with ``+changes`` where the package differs from it."""
     git = ["git", "-C", str(REPO)]
-    commit = subprocess.run([*git, "rev-parse", "--short", "HEAD"], check=True, capture_output=True, text=True)
+    head = [*git, "rev-parse", "--short", "HEAD"]
+    commit = subprocess.run(head, capture_output=True, text=True, check=True)
     changed = subprocess.run([*git, "status", "--porcelain", "sumo_pcbf"], capture_output=True, text=True)
     return commit.stdout.strip() + ("+changes" if changed.stdout.strip() else "")
 

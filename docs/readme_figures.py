@@ -194,8 +194,7 @@ def bench_default() -> list[str]:
     else:
         verdict = "**not shown**: the quartiles of the pair ratios straddle 1.10"
     return [
-        f"({doc['machine']}; {doc['pairs']} pairs of default runs, {base}'s and {now}'s one after "
-        "the other)",
+        f"({doc['machine']}; {doc['pairs']} pairs of default runs, {base}'s and {now}'s one after the other)",
         "",
         f"| | {base} | {now} |",
         "|---|---:|---:|",
