@@ -30,6 +30,7 @@ from __future__ import annotations
 import argparse
 import json
 import re
+import statistics
 import sys
 from pathlib import Path
 
@@ -183,9 +184,7 @@ def bench_default() -> list[str]:
     base, now, wall = doc["baseline"], doc["checkout"], doc["wall"]
 
     def median(name: str, key: str) -> str:
-        values = sorted(doc[key][name])
-        mid = len(values) // 2
-        return f"{(values[mid] if len(values) % 2 else 0.5 * (values[mid - 1] + values[mid])):.2f}"
+        return f"{statistics.median(doc[key][name]):.2f}"
 
     if wall["pair_ratio_q3"] <= 1.10:
         verdict = "met"
