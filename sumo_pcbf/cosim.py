@@ -376,6 +376,35 @@ def courtesy_passed_on(pairs: ConflictPairs, courtesy: BoolArray, controlled, le
     return back[keep], merger[keep], gap[keep]
 
 
+def landed_pose(front, lane_heading, lanepos, length, centre, heading) -> tuple[FloatArray, FloatArray]:
+    """Centre and unit heading (n, 2) [m] SUMO reports for a vehicle just after an instantaneous
+    lane change, as the audit reads them (front bumper, angle and length).
+
+    ``front`` / ``lane_heading`` are the front bumper and the lane's direction on the target lane
+    at the vehicle's lane position ``lanepos`` [m] (SUMO keeps it through the change); ``centre``
+    / ``heading`` its pose now, ``length`` [m]. SUMO reports the body along the line from the back
+    to the front (``MSVehicle::computeAngle``). With ``lanepos >= length`` the back is on the
+    target lane too:
+
+        centre = front - L/2 * lane_heading
+
+    Otherwise the back is still on the lane before the one the vehicle left, where it is now
+    (``back = centre - L/2 * heading``), and the body is slanted across both lanes:
+
+        u = (front - back) / |front - back|,    centre = front - L/2 * u
+
+    On I-24's acceleration lane that centre lies 0.4 m nearer the target lane's leader than the
+    straight one: a change allowed at 7.66 m from it came out at 7.34 m, inside ``R_safe`` = 7.5 m.
+    """
+    half = 0.5 * np.asarray(length, dtype=np.float64)[:, None]
+    back = front - 2.0 * half * lane_heading
+    on_previous = np.asarray(lanepos) < np.asarray(length)
+    back[on_previous] = (centre - half * heading)[on_previous]
+    body = front - back
+    body = body / np.sqrt(row_dot(body, body))[:, None]
+    return front - half * body, body
+
+
 def landing_conflicts(
     pending, i, j, conflict_now, centre, landed_centre, landed_heading, width, length, r_safe: float
 ) -> BoolArray:
@@ -794,6 +823,16 @@ class PcbfController:
                     V.setType(vid, baseline)
             if reg.controlled[u]:
                 self.cavs_inserted += 1
+                # SUMO's junction model announces a vehicle's arrival at the links ahead as if it
+                # sped up at its vType's accel (MSVehicle::planMoveInternal); a minor-link vehicle
+                # merging into the same lane enters ahead of an announced foe only if the foe,
+                # braking at impatience x decel, could not arrive faster than the ego leaves
+                # (MSLink::blockedByFoe). The P-CBF speeds up at most at the nominal accel: with the
+                # vType's (2.6 m/s^2 for a car) controlled foes are announced early and fast and
+                # the minor stream waits for gaps they do not close (I-24 at penetration 1.0,
+                # seed 8: off-ramp foes announced up to 13 s early, the cross street standing
+                # 62.4 s; with this the longest standing beyond SUMO's is 56.8 s over ten seeds).
+                V.setAccel(vid, min(float(reg.accel[u]), self.nominal_accel))
                 V.setSpeedMode(vid, SPEED_MODE_TAKEOVER)
                 reg.speed_mode[u] = SPEED_MODE_TAKEOVER
                 V.setLaneChangeMode(vid, self.lc_mode)
@@ -1365,15 +1404,18 @@ class PcbfController:
 
     def _landed(self, snap, pending: BoolArray) -> tuple[FloatArray, FloatArray]:
         """Every vehicle's centre and heading (n, 2) where the controlled vehicles perceive them,
-        a pending ego where its change puts it: SUMO keeps the lane position, so its centre on the
-        target lane, from that lane's shape. The projection onto the ego's heading is not enough on
-        a curved link: on I-24 a change it allowed came out 0.7 m inside ``R_safe``."""
+        a pending ego where its change puts it (:func:`landed_pose`): SUMO keeps the lane
+        position, so its front on the target lane, from that lane's shape. The projection onto the
+        ego's heading is not enough on a curved link: on I-24 a change it allowed came out 0.7 m
+        inside ``R_safe``."""
         centre, heading = self._seen_centre.copy(), snap.heading.copy()
         egos = pending.nonzero()[0]
         if egos.size:
             front, head = self.geometry.locate(snap.route.change_target[egos], snap.lanepos[egos])
-            centre[egos] = front - 0.5 * snap.length[egos][:, None] * head
-            heading[egos] = head
+            centre[egos], heading[egos] = landed_pose(
+                front, head, snap.lanepos[egos], snap.length[egos], snap.centre[egos],
+                snap.heading[egos],
+            )  # fmt: skip
         return centre, heading
 
     def _landed_h(self, pairs, geo, lc: IntArray, landed_centre: FloatArray) -> FloatArray:
