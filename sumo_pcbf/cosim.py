@@ -401,7 +401,7 @@ def landed_pose(front, lane_heading, lanepos, length, centre, heading) -> tuple[
     on_previous = np.asarray(lanepos) < np.asarray(length)
     back[on_previous] = (centre - half * heading)[on_previous]
     body = front - back
-    body = body / np.sqrt(row_dot(body, body))[:, None]
+    body = body / row_norm(body)[:, None]
     return front - half * body, body
 
 
