@@ -5,24 +5,31 @@ the arithmetic: ``np.clip`` is about 2.6 us against 0.7 us for the ufunc beneath
 ``np.linalg.norm(x, axis=-1)`` 3.5 us against 1.5 us for the sum it computes, ``np.full`` about
 twice what an empty array and its ``fill`` cost, ``np.einsum("pk,pk->p", a, b)`` about 1.6 times
 the product and sum it does. For the same reason the step tests ``if np.count_nonzero(mask)``
-(0.5 us) rather than ``if mask.any()`` (2 us, through numpy's Python-level reduction wrapper).
+rather than ``if mask.any()`` (2 us, through numpy's Python-level reduction wrapper), and calls
+the compiled ``count_nonzero`` beneath ``np.count_nonzero`` (0.07 us against 0.34 us).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-try:  # the clip ufunc that np.clip ends in (numpy >= 2: numpy._core; 1.x: numpy.core)
+try:  # the functions np.clip and np.count_nonzero end in (numpy >= 2: numpy._core; 1.x: numpy.core)
+    from numpy._core.multiarray import count_nonzero as _count_nonzero
     from numpy._core.umath import clip as _clip_ufunc
 except ImportError:  # pragma: no cover - numpy 1.x
+    from numpy.core.multiarray import count_nonzero as _count_nonzero
     from numpy.core.umath import clip as _clip_ufunc
 
-__all__ = ["clip", "full", "in_sorted", "row_dot", "row_norm"]
+__all__ = ["clip", "count_nonzero", "full", "in_sorted", "row_dot", "row_norm"]
 
 
 def clip(x, lo, hi):
     """``np.clip(x, lo, hi)`` for float arrays and finite or infinite bounds (both given)."""
     return _clip_ufunc(x, lo, hi)
+
+
+#: ``np.count_nonzero(x)`` of a whole array (no ``axis``): the compiled function, no wrapper.
+count_nonzero = _count_nonzero
 
 
 def row_norm(x: np.ndarray) -> np.ndarray:

@@ -54,7 +54,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from ._numpy import row_dot, row_norm
+from ._numpy import count_nonzero, row_dot, row_norm
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -97,19 +97,22 @@ def near_pairs(centre: FloatArray, reach: float) -> tuple[IntArray, IntArray]:
     n = centre.shape[0]
     if n < 2 or not reach > 0:
         return np.zeros(0, np.intp), np.zeros(0, np.intp)
-    spread = centre.max(axis=0) - centre.min(axis=0)
-    axis = int(spread[1] > spread[0])
-    order = np.argsort(centre[:, axis], kind="stable")
-    along = centre[order, axis]
-    end = np.searchsorted(along, along + reach, side="right")
-    count = end - np.arange(1, n + 1)
-    total = int(count.sum())
+    spread = np.maximum.reduce(centre, axis=0) - np.minimum.reduce(centre, axis=0)
+    axis = 1 if spread[1] > spread[0] else 0
+    along_axis = centre[:, axis]
+    order = along_axis.argsort(kind="stable")
+    along = along_axis[order]
+    rank = np.arange(n)
+    count = along.searchsorted(along + reach, side="right") - rank - 1
+    total = int(np.add.reduce(count))
     if total == 0:
         return np.zeros(0, np.intp), np.zeros(0, np.intp)
-    first = np.repeat(np.arange(n), count)
-    second = np.arange(total) - np.repeat(np.cumsum(count) - count, count) + first + 1
+    first = rank.repeat(count)
+    # The k-th pair (k = 0, 1, ...) of the vehicle of rank r is with the vehicle of rank r + 1 + k.
+    second = np.arange(total) + (rank + 1 - (np.cumsum(count) - count)).repeat(count)
     i, j = order[first], order[second]
-    keep = np.abs(centre[i, 1 - axis] - centre[j, 1 - axis]) < reach
+    across = centre[:, 1 - axis]
+    keep = np.abs(across[i] - across[j]) < reach
     i, j = i[keep], j[keep]
     return np.minimum(i, j), np.maximum(i, j)
 
@@ -258,7 +261,7 @@ class SafetyAudit:
         """
         if not length.size:
             return 0.0
-        return 2.0 * (self.r_safe + max(0.0, float(length.max()) - REFERENCE_LENGTH_M))
+        return 2.0 * (self.r_safe + max(0.0, float(np.maximum.reduce(length)) - REFERENCE_LENGTH_M))
 
     def step(
         self,
@@ -274,14 +277,14 @@ class SafetyAudit:
         """
         f = self.figures
         uid = s.uid
-        self._ensure(int(uid.max()) + 1 if uid.size else 0)
+        self._ensure(int(np.maximum.reduce(uid)) + 1 if uid.size else 0)
         here_before = self._seen[uid] == self._step - 1
         f.red_light_violations += int(s.red_crossings)
         # Realised deceleration over the last step, from SUMO's speeds.
-        if np.count_nonzero(here_before & s.controlled):
+        if count_nonzero(here_before & s.controlled):
             k = (here_before & s.controlled).nonzero()[0]
             accel = (s.speed[k] - self._speed[uid[k]]) / self.dt
-            f.emergency_stops += int(np.count_nonzero(accel < -s.emergency_decel[k] - 1e-6))
+            f.emergency_stops += int(count_nonzero(accel < -s.emergency_decel[k] - 1e-6))
 
         self._standing(s, here_before)
         i, j = near_pairs(s.centre, self.reach(s.length)) if candidates is None else candidates
@@ -295,9 +298,9 @@ class SafetyAudit:
         h = dist * dist - r * r
         # Figures over pairs within the audit's own reach, whatever reach the candidates had.
         both = s.controlled[i] & s.controlled[j] & (dist < self.reach(s.length))
-        if np.count_nonzero(both):
-            f.min_pair_distance_m = min(f.min_pair_distance_m, float(dist[both].min()))
-            f.min_pair_h_m2 = min(f.min_pair_h_m2, float(h[both].min()))
+        if count_nonzero(both):
+            f.min_pair_distance_m = min(f.min_pair_distance_m, float(np.minimum.reduce(dist[both])))
+            f.min_pair_h_m2 = min(f.min_pair_h_m2, float(np.minimum.reduce(h[both])))
         unsafe = (h < -H_TOL).nonzero()[0]
         violation = np.zeros(unsafe.size, dtype=bool)
         now_unsafe: dict[int, _Unsafe] = {}
@@ -323,7 +326,7 @@ class SafetyAudit:
             if key not in now_unsafe and not state.violation:
                 f.max_unsafe_entry_recovery_s = max(f.max_unsafe_entry_recovery_s, s.time_s - state.since_s)
         self._unsafe = now_unsafe
-        f.controlled_pair_steps += int(np.count_nonzero(both))
+        f.controlled_pair_steps += int(count_nonzero(both))
 
         self._seen[uid] = self._step
         self._centre[uid] = s.centre
@@ -345,10 +348,11 @@ class SafetyAudit:
         self._stand_since[uid] = since
         waited = np.where(np.isfinite(since), s.time_s - since, 0.0)
         f = self.figures
-        if np.count_nonzero(s.controlled):
-            f.max_standing_s = max(f.max_standing_s, float(waited[s.controlled].max()))
-        if np.count_nonzero(~s.controlled):
-            f.max_standing_s_sumo = max(f.max_standing_s_sumo, float(waited[~s.controlled].max()))
+        if count_nonzero(s.controlled):
+            f.max_standing_s = max(f.max_standing_s, float(np.maximum.reduce(waited[s.controlled])))
+        if count_nonzero(~s.controlled):
+            sumo_driven = float(np.maximum.reduce(waited[~s.controlled]))
+            f.max_standing_s_sumo = max(f.max_standing_s_sumo, sumo_driven)
 
     def finish(self, time_s: float) -> AuditFigures:
         """Close the open unsafe entries at the end of the run and return the figures."""
@@ -365,7 +369,7 @@ class SafetyAudit:
         """Whether each pair existed one step ago, in conflict (it was then in the safe set)."""
         both_here = here_before[i] & here_before[j]
         out = np.zeros(i.size, dtype=bool)
-        if np.count_nonzero(both_here):
+        if count_nonzero(both_here):
             ui, uj = s.uid[i[both_here]], s.uid[j[both_here]]
             centre = np.concatenate([self._centre[ui], self._centre[uj]])
             heading = np.concatenate([self._heading[ui], self._heading[uj]])

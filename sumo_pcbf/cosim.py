@@ -64,7 +64,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._numpy import clip, full, in_sorted, row_dot, row_norm
+from ._numpy import clip, count_nonzero, full, in_sorted, row_dot, row_norm
 from .adaptive import StyleTable, pairwise_rows
 from .audit import (
     LATERAL_MARGIN_M,
@@ -87,7 +87,6 @@ from .estimator import (
 )
 from .observation import Perception, gate_offsets, gate_slope_se, gate_slopes
 from .pairs import (
-    KIND_FOLLOWER,
     KIND_LANE_CHANGE,
     KIND_LEADER,
     KIND_MERGE,
@@ -99,6 +98,7 @@ from .pcbf import pad_alphas, pair_rows
 from .safety_filter import C_EPS, FilterProblem, FilterResult, FilterStatus, make_filter
 from .scenario import SUMO_CONTROLLERS, baseline_type_id
 from .stops import can_stop, stop_accel_bound, uniform_stop_decel
+from .sumo import observe as sumo_io
 
 _RELAXED, _FALLBACK = int(FilterStatus.RELAXED), int(FilterStatus.FALLBACK)
 
@@ -360,12 +360,12 @@ def courtesy_passed_on(pairs: ConflictPairs, courtesy: BoolArray, controlled, le
     first = courtesy.nonzero()[0]
     if first.size == 0:
         return empty
-    fol = ((pairs.kind == KIND_FOLLOWER) & (pairs.gap_m <= 0) & controlled[pairs.other]).nonzero()[0]
+    fol = (pairs.is_follower & (pairs.gap_m <= 0) & controlled[pairs.other]).nonzero()[0]
     owner = pairs.ego[fol]  # ascending: pairs are ordered by ego
     follower = pairs.other[first]
     lo, hi = np.searchsorted(owner, follower, "left"), np.searchsorted(owner, follower, "right")
     count = hi - lo
-    if not np.count_nonzero(count):
+    if not count_nonzero(count):
         return empty
     at = fol[np.repeat(lo, count) + np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)]
     merger = np.repeat(pairs.ego[first], count)
@@ -419,7 +419,7 @@ def landing_conflicts(
     """
     out = np.zeros(pending.size, dtype=bool)
     mine = pending[i] | pending[j]
-    if not np.count_nonzero(mine):
+    if not count_nonzero(mine):
         return out
     a, b = i[mine], j[mine]
     r2 = pair_radius(r_safe, length[a], length[b]) ** 2
@@ -482,12 +482,12 @@ def pair_geometry(
     pair is added to the radius (what that perception may be wrong by).
     """
     x_i = centre[ego]
-    x_j = (centre if centre_other is None else centre_other)[other].copy()
-    if np.count_nonzero(projected):
-        e = heading[ego[projected]]
-        dx = x_i[projected] - x_j[projected]
-        along = row_dot(dx, e)
-        x_j[projected] = x_i[projected] - along[:, None] * e
+    x_j = (centre if centre_other is None else centre_other)[other]  # index arrays: a copy
+    if count_nonzero(projected):
+        k = projected.nonzero()[0]
+        e, x_ik = heading[ego[k]], x_i[k]
+        along = row_dot(x_ik - x_j[k], e)
+        x_j[k] = x_ik - along[:, None] * e
     r = pair_radius(r_safe, length[ego], length[other])
     if margin is not None:
         r = r + margin
@@ -529,7 +529,7 @@ def with_near_leaders(pairs: ConflictPairs, snap: Any, i: IntArray, j: IntArray)
     ahead_mean = row_dot(snap.centre[other] - snap.centre[ego], mean)
     ahead_mean = np.where(ahead_mean == 0, (other > ego).astype(float), ahead_mean)
     new = snap.controlled[ego] & (ahead_mean > 0) & (along > 0)
-    if not np.count_nonzero(new):
+    if not count_nonzero(new):
         return pairs
     ego, other, along = ego[new], other[new], along[new]
     n = len(snap.ids)
@@ -537,7 +537,7 @@ def with_near_leaders(pairs: ConflictPairs, snap: Any, i: IntArray, j: IntArray)
     lead = pairs.kind == KIND_LEADER
     known = np.unique(pairs.ego[lead].astype(np.int64) * n + pairs.other[lead])
     fresh = ~np.isin(ego.astype(np.int64) * n + other, known)
-    if not np.count_nonzero(fresh):
+    if not count_nonzero(fresh):
         return pairs
     ego, other, along = ego[fresh], other[fresh], along[fresh]
     return _sorted_pairs(
@@ -554,7 +554,7 @@ def with_route_leaders(pairs: ConflictPairs, route: Any) -> ConflictPairs:
     The lane table cannot follow a route past a diverge (or past more than one short line); SUMO's
     ``getLeader`` can. Pairs stay ordered by (ego, kind, other).
     """
-    if route is None or not np.count_nonzero(route.asked_leader):
+    if route is None or not count_nonzero(route.asked_leader):
         return pairs
     drop = (pairs.kind == KIND_LEADER) & route.asked_leader[pairs.ego]
     ego = (route.leader >= 0).nonzero()[0]
@@ -745,19 +745,17 @@ class PcbfController:
     # -- observe -----------------------------------------------------------------------------
     def _observe(self, sim: ModuleType):
         """SUMO -> :class:`~sumo_pcbf.sumo.observe.Snapshot` (new vehicles registered and taken over)."""
-        from .sumo import observe as obs
-
-        ids, lane = obs.vehicles_by_lane(sim, self.table, self._last_count)
+        ids, lane = sumo_io.vehicles_by_lane(sim, self.table, self._last_count)
         self._last_count = len(ids)
         reg = self.registry
         uid, new = reg.assign(ids)
         if new.size:
-            vtypes = obs.read_new_vehicles(sim, ids, new, reg, uid)
+            vtypes = sumo_io.read_new_vehicles(sim, ids, new, reg, uid)
             self._designate(sim, [ids[k] for k in new.tolist()], uid[new], vtypes)
-        speed, lanepos, front, heading = obs.read_motion(sim, ids)
+        speed, lanepos, front, heading = sumo_io.read_motion(sim, ids)
         length = reg.length[uid]
         known = lane >= 0
-        snap = obs.Snapshot(
+        snap = sumo_io.Snapshot(
             time_s=float(sim.simulation.getTime()),
             ids=ids,
             uid=uid,
@@ -775,15 +773,15 @@ class PcbfController:
             new=new,
         )
         if self.takeover:
-            snap.route = obs.route_view(
+            snap.route = sumo_io.route_view(
                 sim, snap, self.table, self.rules, reg, self.horizon, self.lane_line_end
             )
         if self.rules.tls_ids:
             prev_lane = np.where(reg.seen_step[uid] == self.step_index - 1, reg.lane_now[uid], -1)
             # SUMO switches its signals before it moves the vehicles: the state now is the one
             # the last step's moves were made under.
-            self._signals = obs.signal_states(sim, self.rules)
-            snap.red_crossings = obs.red_light_crossings(
+            self._signals = sumo_io.signal_states(sim, self.rules)
+            snap.red_crossings = sumo_io.red_light_crossings(
                 sim, self.rules, prev_lane, lane, snap.designated, self._signals
             )
         self._here_before = reg.seen_step[uid] == self.step_index - 1
@@ -889,7 +887,7 @@ class PcbfController:
         primary = self._primary_partner(pairs, n)
         partner_alpha = None
         adapting = controlled & (primary >= 0) & reg.adapts[uid]
-        if self.adaptive and self.estimate and np.count_nonzero(adapting):
+        if self.adaptive and self.estimate and count_nonzero(adapting):
             egos = adapting.nonzero()[0]
             slots = self.estimator.slots(uid[egos], uid[primary[egos]])
             conv = self.estimator.converged(slots)
@@ -920,7 +918,7 @@ class PcbfController:
         velocity_o = self._seen_velocity[o_idx]
         change = self._seen_speed_change[o_idx]
         recovering = (geo.distance[sel] < r) & (change < 0.0)
-        if np.count_nonzero(recovering):
+        if count_nonzero(recovering):
             velocity_o = velocity_o.copy()
             speed = row_norm(velocity_o[recovering])
             after = np.maximum(speed + change[recovering], 0.0)
@@ -965,7 +963,7 @@ class PcbfController:
         # with a one-point shape) say nothing of the path: the heading stands for it there.
         on_lane = lane >= 0
         on_lane[on_lane] = self.geometry.shape_scale[lane[on_lane]] > 0.5
-        if not np.count_nonzero(on_lane):
+        if not count_nonzero(on_lane):
             return p.cos_o
         k = on_lane.nonzero()[0]
         o = o_idx[k]
@@ -983,7 +981,7 @@ class PcbfController:
         ``centre_o`` is where the ego sees the other: its error along the other's heading moves
         the other's distance to the merge point."""
         merge = pairs.kind[sel] == KIND_MERGE
-        if not np.count_nonzero(merge):
+        if not count_nonzero(merge):
             return inputs
         gap, v_e, v_o, b_e, b_o, cos_e, cos_o = (np.array(x, dtype=np.float64, copy=True) for x in inputs)
         k, m = sel[merge], merge.nonzero()[0]
@@ -1060,9 +1058,9 @@ class PcbfController:
         self._left_safe_set = 0
         if prev.size and keys.size:
             was_safe = in_sorted(keys, prev)
-            kept = int(np.count_nonzero(was_safe & (h >= 0)))
-            self._left_safe_set = int(np.count_nonzero(was_safe)) - kept
-            self.counters["invariance_pair_steps"] += int(np.count_nonzero(was_safe))
+            kept = int(count_nonzero(was_safe & (h >= 0)))
+            self._left_safe_set = int(count_nonzero(was_safe)) - kept
+            self.counters["invariance_pair_steps"] += int(count_nonzero(was_safe))
             self.counters["invariance_kept"] += kept
         self._safe_keys = np.sort(keys[h >= 0])  # searched with searchsorted: sorted is enough
 
@@ -1086,7 +1084,7 @@ class PcbfController:
         stop[blocked] = np.minimum(stop[blocked], route.signal_m[blocked])
         stop -= STOP_LINE_MARGIN_M
         yellow = route.stop_yellow & np.isfinite(stop)
-        if np.count_nonzero(yellow):
+        if count_nonzero(yellow):
             k = yellow.nonzero()[0]
             stop[k[self._goes_at_yellow(snap, k, stop[k], route.yellow_left_s[k])]] = np.inf
         self._signal_stop_m = stop
@@ -1105,7 +1103,7 @@ class PcbfController:
         uid = snap.uid[stopping]
         decel = -self.registry.a_min[uid]
         at_signal = self._signal_stop_m[stopping] <= stop_m[stopping]
-        if np.count_nonzero(at_signal):
+        if count_nonzero(at_signal):
             k = stopping[at_signal]
             need = uniform_stop_decel(snap.speed[k], stop_m[k], self.dt, self.ballistic)
             decel[at_signal] = np.clip(need, decel[at_signal], self.registry.emergency_decel[uid[at_signal]])
@@ -1131,9 +1129,9 @@ class PcbfController:
         own length plus :data:`CLEAR_M` beyond the stop line: entering would block the junction."""
         n = len(snap.ids)
         near = np.isfinite(signal_m)
-        if not np.count_nonzero(near):
+        if not count_nonzero(near):
             return np.zeros(n, dtype=bool)
-        lead = ((pairs.kind == KIND_LEADER) & (pairs.gap_m > 0) & near[pairs.ego]).nonzero()[0]
+        lead = (pairs.is_leader & pairs.is_ahead & near[pairs.ego]).nonzero()[0]
         e, o = pairs.ego[lead], pairs.other[lead]
         room = pairs.gap_m[lead] - snap.length[o] - signal_m[e]  # free road beyond the line [m]
         jam = (room >= 0) & (room < snap.length[e] + CLEAR_M) & (snap.speed[o] < CRAWL_MPS)
@@ -1145,19 +1143,17 @@ class PcbfController:
         """Every row ``c a <= d`` of the controlled vehicles, as (vehicle, c, d) arrays."""
         controlled = snap.controlled
         n = len(snap.ids)
-        is_lc = pairs.kind == KIND_LANE_CHANGE
+        is_lc = pairs.is_lane_change
         ego_ctrl = controlled[pairs.ego]
         # The rear vehicle is responsible: a controlled vehicle does not speed up to escape a
         # same-line follower (that row would push it into a stopped queue ahead). Follower pairs
         # stay in the audit and the estimator; merge partners behind keep their rows (that is the
         # P-CBF negotiation of who merges first). The same holds for the target lane's follower
         # during a lane change: it is checked by the lane-change gate, not enforced as a row.
-        rows_mask = (
-            ego_ctrl & (pairs.kind != KIND_FOLLOWER) & (~is_lc | (lc_open[pairs.ego] & (pairs.gap_m > 0)))
-        )
+        rows_mask = ego_ctrl & ~pairs.is_follower & (~is_lc | (lc_open[pairs.ego] & pairs.is_ahead))
         # In a yield zone the merge order is SUMO's right of way, not the P-CBF negotiation (the
         # two could disagree and each side wait for the other).
-        rows_mask &= ~((pairs.kind == KIND_MERGE) & yielding[pairs.ego])
+        rows_mask &= ~(pairs.is_merge & yielding[pairs.ego])
         ri = rows_mask.nonzero()[0]
         local = full(n, -1, dtype=np.intp)
         ci = controlled.nonzero()[0]
@@ -1175,7 +1171,7 @@ class PcbfController:
                 # paper's, and its safety row after all others. Merge partners behind keep the
                 # paper's row (the one ahead may still speed up to stay clear of them).
                 ahead = self._braking_ahead(pairs, ri, c)
-                if np.count_nonzero(ahead):
+                if count_nonzero(ahead):
                     brk = self._braking_pair_rows(snap, pairs, geo, alpha, ri[ahead])
                     c, d = c.copy(), d.copy()
                     c[ahead], d[ahead] = brk.c, brk.d
@@ -1195,7 +1191,7 @@ class PcbfController:
             self._stop_braking[stopping] = decel
             bound = stop_accel_bound(snap.speed[stopping], stop_m[stopping], decel, self.dt, self.ballistic)
             row_veh.append(local[stopping])
-            row_c.append(np.ones(stopping.size))
+            row_c.append(full(stopping.size, 1.0))
             row_d.append(bound)
             self.counters["stop_row_steps"] += int(stopping.size)
         # The paper's pairwise condition with partners whose style has converged.
@@ -1265,17 +1261,15 @@ class PcbfController:
         a_cruise = clip(self.nominal_gain * (v_des - speed[ci]), -self.nominal_decel, self.nominal_accel)
         if not self.keep_headway:
             return a_cruise
-        merge = (pairs.kind == KIND_MERGE) & ~yielding[pairs.ego]  # yield zones: SUMO's order
-        ahead = (
-            (pairs.gap_m > 0) & ((pairs.kind == KIND_LEADER) | merge) & snap.controlled[pairs.ego]
-        ).nonzero()[0]
+        merge = pairs.is_merge & ~yielding[pairs.ego]  # yield zones: SUMO's order
+        ahead = (pairs.is_ahead & (pairs.is_leader | merge) & snap.controlled[pairs.ego]).nonzero()[0]
         # (ego, leader, front-to-front gap, least acceleration, extra standstill room) of every
         # vehicle the nominal keeps a time gap to: leaders and merge partners ahead, and the
         # vehicles a pending lane change is negotiated with (:meth:`_lane_change_leaders`).
         e, o, gap_ff = pairs.ego[ahead], pairs.other[ahead], pairs.gap_m[ahead]
         floor, extra = full(ahead.size, -np.inf), np.zeros(ahead.size)
-        changing = (pairs.kind == KIND_LANE_CHANGE) & pending[pairs.ego]
-        if np.count_nonzero(changing):
+        changing = pairs.is_lane_change & pending[pairs.ego]
+        if count_nonzero(changing):
             more = self._lane_change_leaders(snap, pairs, changing)
             e, o, gap_ff, floor, extra = (
                 np.concatenate(x) for x in zip((e, o, gap_ff, floor, extra), more, strict=True)
@@ -1308,7 +1302,7 @@ class PcbfController:
             )
             np.minimum.at(a_follow, e, np.maximum(acc, floor))
         stopping = np.isfinite(stop_m)
-        if np.count_nonzero(stopping):
+        if count_nonzero(stopping):
             k = stopping.nonzero()[0]
             gap = stop_m[k]
             # A stop point is a standing leader (as above, the time gap covers its braking distance).
@@ -1356,7 +1350,7 @@ class PcbfController:
         lane_end = snap.route.lane_end_m if snap.route is not None else full(n, np.inf)
         changes = snap.route.changes_left if snap.route is not None else np.zeros(n, np.intp)
         due = lane_end < np.maximum(COURTESY_M, LOOK_AHEAD_S * np.maximum(speed, 10.0) * changes)
-        target_leader = (changing & (pairs.gap_m > 0)).nonzero()[0]
+        target_leader = (changing & pairs.is_ahead).nonzero()[0]
         behind = changing & (pairs.gap_m <= 0) & due[pairs.ego]
         courtesy = behind & snap.controlled[pairs.other]
         courtesy &= (lane_end[pairs.ego] < COURTESY_M) | (changes[pairs.ego] >= 2)
@@ -1393,11 +1387,11 @@ class PcbfController:
     def _primary_partner(self, pairs: ConflictPairs, n: int) -> IntArray:
         """Each vehicle's merge or lane-change partner nearest in gap (-1 if none): its negotiator."""
         primary = full(n, -1, dtype=np.intp)
-        sel = ((pairs.kind == KIND_MERGE) | (pairs.kind == KIND_LANE_CHANGE)).nonzero()[0]
+        sel = (pairs.is_merge | pairs.is_lane_change).nonzero()[0]
         if sel.size:
             order = sel[np.lexsort((np.abs(pairs.gap_m[sel]), pairs.ego[sel]))]
             ego = pairs.ego[order]
-            first = np.ones(ego.size, dtype=bool)
+            first = full(ego.size, True)
             first[1:] = ego[1:] != ego[:-1]
             primary[ego[first]] = pairs.other[order[first]]
         return primary
@@ -1427,7 +1421,7 @@ class PcbfController:
         """Pending changes that :func:`landing_conflicts` finds unsafe, with the ego where SUMO puts
         it and the others where the ego perceives them (``landed``: :meth:`_landed`)."""
         i, j, conflict_now = self._near
-        if not np.count_nonzero(pending[i] | pending[j]):
+        if not count_nonzero(pending[i] | pending[j]):
             return np.zeros(len(snap.ids), dtype=bool)
         return landing_conflicts(
             pending, i, j, conflict_now, snap.centre, landed[0], landed[1], snap.width,
@@ -1467,13 +1461,13 @@ class PcbfController:
                 i, j, conflict_now, frame, self._seen_velocity, snap.width, snap.length, self.r_safe,
                 self.dt,
             )  # fmt: skip
-        if not np.count_nonzero(pending):
+        if not count_nonzero(pending):
             return pending, open_
         reg, uid = self.registry, snap.uid
         # Share of the hardest braking a change may ask of the ego and of the follower: half, and
         # all of it once the lane is running out (as SUMO's drivers accept a gap there).
         share = np.where(route.lane_end_m < COURTESY_M, 1.0, 0.5)
-        lc = ((pairs.kind == KIND_LANE_CHANGE) & snap.controlled[pairs.ego]).nonzero()[0]
+        lc = (pairs.is_lane_change & snap.controlled[pairs.ego]).nonzero()[0]
         blocking = self._lc_blocking  # the target-lane neighbours that keep each gate closed
         soft = np.zeros(pairs.ego.size, dtype=bool)  # ... only by a SUMO driver's braking
         landed = self._landed(snap, pending)  # computed once for both checks
@@ -1483,7 +1477,7 @@ class PcbfController:
         if ahead.size:
             if self.braking:
                 brk = self._braking_pair_rows(snap, pairs, geo, alpha, ahead)
-                brake = np.ones(ahead.size, dtype=bool)
+                brake = full(ahead.size, True)
                 needed = _braking_bound(brk)
             else:
                 rows = self._pair_rows(snap, pairs, geo, alpha, ahead)
@@ -1501,7 +1495,7 @@ class PcbfController:
                 self.r_safe,
                 fol,
                 ego,
-                np.ones(fol.size, bool),
+                full(fol.size, True),
                 snap.centre,
                 self._seen_margin[fol],
             )
@@ -1549,17 +1543,15 @@ class PcbfController:
         self._lc_handover = (
             blocked & ~hard & (snap.speed < HANDOVER_MPS) & (route.lane_end_m < HANDOVER_LANE_END_M)
         )
-        self.counters["lane_changes_blocked_steps"] += int(np.count_nonzero(pending & ~open_))
-        self.counters["lane_change_handover_steps"] += int(np.count_nonzero(self._lc_handover))
+        self.counters["lane_changes_blocked_steps"] += int(count_nonzero(pending & ~open_))
+        self.counters["lane_change_handover_steps"] += int(count_nonzero(self._lc_handover))
         return pending, open_
 
     # -- actuate -----------------------------------------------------------------------------
     def _actuate(self, sim: ModuleType, snap, accel, pending, lc_open, yielding) -> None:
         """Accelerations for the next step, and lane-change modes where the gate changed its mind."""
-        from .sumo.observe import set_accelerations
-
         ci = snap.controlled.nonzero()[0]
-        set_accelerations(sim, snap.ids, ci, accel, self.dt)
+        sumo_io.set_accelerations(sim, snap.ids, ci, accel, self.dt)
         reg, uid = self.registry, snap.uid
         shut = pending & ~lc_open & ~self._lc_handover
         # Inside a junction only a change the gate opened (SUMO's strategic changer changed lanes
@@ -1627,7 +1619,7 @@ class PcbfController:
             if self.step_index % self._release_every == 0:
                 self._release_departed()
         alpha, partner_alpha = self._styles(snap, pairs)
-        projected = pairs.kind == KIND_LANE_CHANGE
+        projected = pairs.is_lane_change
         geo = true_geo = pair_geometry(
             snap.centre, snap.heading, snap.length, self.r_safe, pairs.ego, pairs.other, projected
         )
@@ -1667,7 +1659,7 @@ class PcbfController:
         if self.perception is None:
             self._seen_centre, self._seen_velocity = snap.centre, snap.velocity
             self._seen_margin = np.zeros(n)
-            self._sent = (snap.centre, snap.speed, np.ones(n, dtype=bool))
+            self._sent = (snap.centre, snap.speed, full(n, True))
         else:
             seen = self.perception.perceive(self.step_index, snap.uid, snap.centre, snap.heading, snap.speed)
             self._seen_centre, self._seen_velocity = seen.centre, seen.velocity
@@ -1683,8 +1675,9 @@ class PcbfController:
         # Each vehicle's message speeds by step (NaN: lost), for the speed after a sampled step
         # and, with noise, the centred estimate of its acceleration.
         uid = snap.uid
-        if uid.size and int(uid.max()) >= self._speed_ring.shape[0]:
-            grow = max(2 * self._speed_ring.shape[0], int(uid.max()) + 1) - self._speed_ring.shape[0]
+        top = int(np.maximum.reduce(uid)) if uid.size else -1
+        if top >= self._speed_ring.shape[0]:
+            grow = max(2 * self._speed_ring.shape[0], top + 1) - self._speed_ring.shape[0]
             self._speed_ring = np.pad(self._speed_ring, ((0, grow), (0, 0)))
             self._speed_ring_step = np.pad(self._speed_ring_step, ((0, grow), (0, 0)), constant_values=NEVER)
         col = self.step_index % self._speed_ring.shape[1]
@@ -1720,9 +1713,9 @@ class PcbfController:
         accel = np.maximum(result.accel, -snap.speed[ci] / self.dt)
         c = self.counters
         c["cav_steps"] += int(ci.size)
-        c["interventions"] += int(np.count_nonzero(result.intervened))
-        c["relaxed_steps"] += int(np.count_nonzero(result.status == _RELAXED))
-        c["fallback_steps"] += int(np.count_nonzero(result.status == _FALLBACK))
+        c["interventions"] += int(count_nonzero(result.intervened))
+        c["relaxed_steps"] += int(count_nonzero(result.status == _RELAXED))
+        c["fallback_steps"] += int(count_nonzero(result.status == _FALLBACK))
         return result, a_nom, accel
 
     def _emergency_bounds(self, uid_ci, a_lo, row_veh, row_c, row_d) -> FloatArray:
@@ -1734,9 +1727,9 @@ class PcbfController:
         hi = full(a_lo.size, np.inf)
         np.minimum.at(hi, veh[ahead], d[ahead] / c[ahead])
         need = hi < a_lo
-        if not np.count_nonzero(need):
+        if not count_nonzero(need):
             return a_lo
-        self.counters["emergency_brakings"] += int(np.count_nonzero(need))
+        self.counters["emergency_brakings"] += int(count_nonzero(need))
         return np.where(need, -self.registry.emergency_decel[uid_ci], a_lo)
 
     # -- audit -------------------------------------------------------------------------------
@@ -1806,7 +1799,7 @@ class PcbfController:
             lo_all[ci], hi_all[ci] = self._a_lo_used, reg.a_max[uid[ci]]
         listening = self.on_step is not None
         if listening:
-            safety = snap.designated[pairs.ego] & (pairs.kind != KIND_LANE_CHANGE)
+            safety = snap.designated[pairs.ego] & ~pairs.is_lane_change
             both = safety & snap.designated[pairs.other]
             pair_arrays = (
                 geo.h[safety],
@@ -1881,15 +1874,15 @@ class PcbfController:
         tau = prev.step
         reg = self.registry
         p = prev.pairs
-        watched = (p.kind == KIND_MERGE) | (p.kind == KIND_LANE_CHANGE)
+        watched = p.is_merge | p.is_lane_change
         if self.scenario.estimator.targets == "all":
-            watched |= p.kind == KIND_LEADER
+            watched |= p.is_leader
         obs_mask = reg.controlled[prev.uid[p.ego]] & watched
-        if not np.count_nonzero(obs_mask):
+        if not count_nonzero(obs_mask):
             return
         # Partners of each target: its LEADER and MERGE pairs, from lanes and positions alone.
         g_pairs = prev.partners
-        part = ((g_pairs.kind == KIND_LEADER) | (g_pairs.kind == KIND_MERGE)).nonzero()[0]
+        part = (g_pairs.is_leader | g_pairs.is_merge).nonzero()[0]
         order = part[np.argsort(g_pairs.ego[part], kind="stable")]
         n_prev = prev.uid.size
         counts = np.bincount(g_pairs.ego[order], minlength=n_prev)
@@ -1967,7 +1960,7 @@ class PcbfController:
         slots = self.estimator.slots(prev.uid[o_rep], uj)
         report = self.estimator.update(slots, s.h, s.y, sat, s.scale, s.noise)
         self.counters["estimator_samples"] += int(o_rep.size)
-        self.counters["estimator_accepted"] += int(np.count_nonzero(report.accepted))
+        self.counters["estimator_accepted"] += int(count_nonzero(report.accepted))
         if report.updated_slots.size:
             # One record per pair whose estimate changed, kept as arrays (names resolved at the end).
             up = report.updated_slots

@@ -67,7 +67,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._numpy import full, in_sorted, row_dot, row_norm
+from ._numpy import count_nonzero, full, in_sorted, row_dot, row_norm
 from .braking import braking_rows, pair_inputs
 
 FloatArray = NDArray[np.float64]
@@ -530,7 +530,7 @@ def _nonneg_solve(R: FloatArray, r: FloatArray) -> FloatArray:
         resid = np.einsum("skp,sp->sk", Rs, th) - r
         cost = np.einsum("sk,sk->s", resid, resid)
         better = np.all(th >= 0, axis=1) & np.isfinite(cost) & (cost < best_cost)
-        if np.count_nonzero(better):
+        if count_nonzero(better):
             padded = np.zeros((int(better.sum()), q))
             padded[:, cols] = th[better]
             best[better] = padded
@@ -628,7 +628,7 @@ class StyleEstimator:
         pos = np.searchsorted(self._keys, keys)
         found = pos < self._keys.size
         found[found] = self._keys[pos[found]] == keys[found]
-        if not found.all():
+        if count_nonzero(found) < found.size:
             new_keys, first = np.unique(keys[~found], return_index=True)
             n_new = new_keys.size
             reused = self._free[:n_new]
@@ -663,7 +663,7 @@ class StyleEstimator:
             return 0
         slot = self._key_slot
         drop = np.isin(self._observer[slot], gone_ids) | np.isin(self._target[slot], gone_ids)
-        if not np.count_nonzero(drop):
+        if not count_nonzero(drop):
             return 0
         freed = slot[drop]
         self.forget(freed)
@@ -715,7 +715,7 @@ class StyleEstimator:
         if scale is not None:
             gated &= y >= cfg.significance * np.asarray(scale, dtype=np.float64).reshape(-1)
         accepted = np.zeros(h.size, dtype=bool)
-        if not np.count_nonzero(gated):
+        if not count_nonzero(gated):
             return UpdateReport(accepted, gated, np.zeros(0, dtype=np.intp))
 
         if noise is not None:
@@ -724,7 +724,7 @@ class StyleEstimator:
         gs, gh, gy = slots[gi], h[gi], y[gi]
         # A pair's reference h is its first informative sample's h.
         fresh = self._h_ref[gs] == 0
-        if np.count_nonzero(fresh):
+        if count_nonzero(fresh):
             first_slot, first_idx = np.unique(gs[fresh], return_index=True)
             self._h_ref[first_slot] = gh[fresh][first_idx]
         gt = self._tolerance_scale(gs, gh, gy, noise, gi, h.size)
@@ -747,7 +747,7 @@ class StyleEstimator:
         yn, tn = gy / href, gt / href
         rel = full(gi.size, np.inf)
         columns = None  # R and theta of the established samples' pairs, as columns
-        if np.count_nonzero(est):
+        if count_nonzero(est):
             # Standardised prediction error of the weighted row w = z / t against the pair's
             # fit: e / sqrt(1 + w^T S^-1 w). It is the rise in the fit's residual norm if the
             # sample joined, so a binding sample passes even where the estimate extrapolates
@@ -757,7 +757,7 @@ class StyleEstimator:
             # exact binding sample misses it by more than the tolerance (measured: 1.5e-9 at
             # h = 43 m^2 from a fit at 11000-13000 m^2), which is no contradiction (the estimate
             # was lost and re-established from samples at one h).
-            every = bool(est.all())
+            every = count_nonzero(est) == est.size
             se = gs if every else gs[est]
             tn_e = tn if every else tn[est]
             wz = (zc if every else zc[:, est]) / tn_e
@@ -780,7 +780,7 @@ class StyleEstimator:
         accepted[gi[monitored]] = True
         above = est & (rel > cfg.envelope_tol)
         noisy_sample = gt > gy * (1.0 + 1e-9)
-        if np.count_nonzero(noisy_sample):
+        if count_nonzero(noisy_sample):
             # A noisy sample above the estimate contradicts it only as part of a run: a single
             # one is more likely a saturated step the gates let through (the onset of braking at
             # the limit) than a change of style, which persists.
@@ -790,12 +790,12 @@ class StyleEstimator:
 
         touched = []
         rotated = None
-        if np.count_nonzero(on_env):
+        if count_nonzero(on_env):
             s_on = gs[on_env]
             # Keep features near 1: move a pair's units when h drifted a decade from h_ref.
             ratio = gh[on_env] / href[on_env]
             drift = (ratio > 10.0) | (ratio < 0.1)
-            if np.count_nonzero(drift):
+            if count_nonzero(drift):
                 moved, first = np.unique(s_on[drift], return_index=True)
                 self._rescale(moved, gh[on_env][drift][first])
                 href = self._h_ref[gs]
@@ -804,7 +804,7 @@ class StyleEstimator:
                 columns = None
             # Every established sample on the envelope, one per pair (the usual learning step):
             # the pairs' R and weighted rows formed for the test above are the ones to rotate in.
-            reuse = columns is not None and s_on.size == se.size and not np.count_nonzero(rank)
+            reuse = columns is not None and s_on.size == se.size and not count_nonzero(rank)
             if reuse:
                 Rc, _, w_on, y_on = columns
             else:
@@ -820,7 +820,7 @@ class StyleEstimator:
         # estimate that gathered enough new samples since their last attempt. The wait doubles
         # after each failed attempt (up to the window), so pairs that never interact bindingly
         # (free driving behind a slower car, say) cost little.
-        contra = np.unique(gs[above]) if np.count_nonzero(above) else gs[:0]
+        contra = np.unique(gs[above]) if count_nonzero(above) else gs[:0]
         pending = gs[~est & (rank == 0)]  # one sample per slot
         pending = pending[(self._buf_n[pending] >= q + 1) & (self._since[pending] >= self._wait[pending])]
         candidates = np.union1d(contra, pending) if contra.size else np.sort(pending)
@@ -828,7 +828,7 @@ class StyleEstimator:
             ok = self._establish(candidates)
             self._since[candidates] = 0
             self._wait[candidates] = np.where(ok, q + 1, np.minimum(2 * self._wait[candidates], cfg.max_wait))
-            if np.count_nonzero(ok):
+            if count_nonzero(ok):
                 touched.append(candidates[ok])
                 # Samples of this step that ended up in a fresh fit count as accepted.
                 refit = in_sorted(gs, candidates[ok])
@@ -859,7 +859,7 @@ class StyleEstimator:
         with np.errstate(divide="ignore", invalid="ignore"):
             sc = y[g] / h[g]
             est = self._established[gs]
-            if np.count_nonzero(est):
+            if count_nonzero(est):
                 se = gs[est]
                 z = _powers(h[g][est] / self._h_ref[se], self.config.q)
                 kap = np.einsum("sq,sq->s", z, self._theta[se]) * self._h_ref[se]
@@ -889,7 +889,7 @@ class StyleEstimator:
         var_y, var_h, cov = (np.broadcast_to(np.asarray(v, dtype=np.float64), (n,))[gi] for v in noise)
         slope = gy / gh
         est = self._established[gs]
-        if np.count_nonzero(est):
+        if count_nonzero(est):
             se = gs[est]
             ratio = gh[est] / self._h_ref[se]
             powers = _powers(ratio, self.config.q) / ratio[:, None]  # (h / h_ref)^(2p-2)
@@ -1017,7 +1017,7 @@ class StyleEstimator:
         noisy = np.any(valid & (tb > yb * (1.0 + 1e-9)), axis=1)
         row_scale = np.ones(cand.size)  # exact samples: y / t = y / y = 1
         inexact = np.any(valid & (tb != yb), axis=1)
-        if np.count_nonzero(inexact):
+        if count_nonzero(inexact):
             row_scale[inexact] = _row_median(yb[inexact] / tb[inexact], valid[inexact])
         ridge_rows = np.sqrt(cfg.ridge) * np.eye(q) * row_scale[:, None, None]
 
@@ -1029,7 +1029,7 @@ class StyleEstimator:
             target = np.where(keep, yn[idx] / tn[idx], 0.0)
             r = np.einsum("cwq,cw->cq", Q[:, :w, :], target)
             theta = np.linalg.solve(R, r[..., None])[..., 0]
-            if np.count_nonzero(noisy[idx]):
+            if count_nonzero(noisy[idx]):
                 theta[noisy[idx]] = _nonneg_solve(R[noisy[idx]], r[noisy[idx]])
             rel = (yn[idx] - np.einsum("cwq,cq->cw", z[idx], theta)) / np.abs(tn[idx])
             # No sign test on theta: over a narrow range of h its components are barely
@@ -1091,7 +1091,7 @@ class StyleEstimator:
             std = e / np.sqrt(1.0 + np.einsum("cqw,cqw->cw", u, u))
             trial = keep[idx] | (valid[idx] & (np.abs(std) <= cfg.envelope_tol))
             grown = np.any(trial & ~keep[idx], axis=1)
-            if np.count_nonzero(grown):
+            if count_nonzero(grown):
                 g = idx[grown]
                 exact, R2, r2, _ = fit(g, trial[grown])
                 keep[g[exact]] = trial[grown][exact]
@@ -1129,14 +1129,14 @@ class StyleEstimator:
             Rc, rc = _columns(self._R.take(s, axis=0)), _columns(self._r.take(s, axis=0))
         theta = _back_substitute(Rc, rc)
         noisy = self._noisy[s]
-        if np.count_nonzero(noisy):
+        if count_nonzero(noisy):
             theta[:, noisy] = _nonneg_solve(self._R[s[noisy]], self._r[s[noisy]]).T
         if old is None:
             old = _columns(self._theta.take(s, axis=0))
         step = theta - old
         change = np.sqrt(_dot_columns(step, step)) / np.maximum(np.sqrt(_dot_columns(theta, theta)), 1e-300)
         unchanged = change <= cfg.converge_tol
-        if np.count_nonzero(noisy):
+        if count_nonzero(noisy):
             n = noisy.nonzero()[0]
             z_ref, strength, rel_se = self._kappa_at_reference(s[n], Rc[:, :, n], theta[:, n])
             moved = np.abs(strength - _dot_columns(z_ref, old[:, n])) / np.maximum(np.abs(strength), 1e-300)

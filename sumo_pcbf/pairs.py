@@ -152,6 +152,7 @@ class LaneTable:
 
     # Derived once in __post_init__ (not constructor arguments). K = sort key [m], see module docstring.
     _index: dict[str, int] = field(init=False, repr=False)
+    lane_numbers: IntArray = field(init=False, repr=False)  # (L,) 0, 1, ..., L - 1
     _lane_key0: FloatArray = field(init=False, repr=False)  # (L,) K at lanepos 0: B[line] + s0
     _line_key0: FloatArray = field(init=False, repr=False)  # (n_lines,) B[line]
     _line_ids_and_end: IntArray = field(init=False, repr=False)  # (n_lines + 1,) 0, 1, ..., n_lines
@@ -187,6 +188,7 @@ class LaneTable:
         self._validate(n_lanes, n_lines)
 
         set_(self, "_index", {lane_id: k for k, lane_id in enumerate(lane_ids)})
+        set_(self, "lane_numbers", np.arange(n_lanes, dtype=np.intp))
         # B[line]: lines one after another, KEY_MARGIN_M apart, the first at KEY_MARGIN_M / 2 (K > 0).
         line_key0 = np.full(n_lines, KEY_MARGIN_M / 2)
         line_key0[1:] += np.cumsum(self.line_length[:-1] + KEY_MARGIN_M)
@@ -301,6 +303,36 @@ class ConflictPairs:
     def __len__(self) -> int:
         return int(self.ego.size)
 
+    # Masks (m,) of the kinds and of ``gap_m > 0``, computed once per set of pairs (every stage of
+    # a step asks for them). Shared arrays: combine them into new ones, never modify them in place.
+    @property
+    def is_leader(self) -> BoolArray:
+        return self._mask("is_leader", KIND_LEADER)
+
+    @property
+    def is_follower(self) -> BoolArray:
+        return self._mask("is_follower", KIND_FOLLOWER)
+
+    @property
+    def is_merge(self) -> BoolArray:
+        return self._mask("is_merge", KIND_MERGE)
+
+    @property
+    def is_lane_change(self) -> BoolArray:
+        return self._mask("is_lane_change", KIND_LANE_CHANGE)
+
+    @property
+    def is_ahead(self) -> BoolArray:
+        """``gap_m > 0``: the other vehicle is ahead of the ego."""
+        return self._mask("is_ahead", None)
+
+    def _mask(self, name: str, kind: int | None) -> BoolArray:
+        # Kept in the instance dict (functools.cached_property takes a lock per access in 3.11).
+        mask = self.__dict__.get(name)
+        if mask is None:
+            mask = self.__dict__[name] = self.gap_m > 0 if kind is None else self.kind == kind
+        return mask
+
 
 class _Step:
     """One call's vehicles sorted by key, padded with a sentinel at both ends, and its pair matrix.
@@ -382,7 +414,7 @@ def conflict_pairs(
         raise ValueError(f"lane and lanepos must be 1-D of equal length, got {lane.shape}, {lanepos.shape}")
     if not (horizon_m >= 0.0 and np.isfinite(horizon_m)):
         raise ValueError(f"horizon_m must be a finite number >= 0, got {horizon_m!r}")
-    all_valid = n == 0 or lane.min() >= 0
+    all_valid = n == 0 or np.minimum.reduce(lane) >= 0
     is_ego = None  # None: every vehicle on the table is an ego
     if egos is not None:
         is_ego = np.asarray(egos, dtype=bool)

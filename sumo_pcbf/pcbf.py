@@ -92,8 +92,8 @@ def kappa(alpha: ArrayLike, h: ArrayLike) -> FloatArray:
     alpha = np.asarray(alpha, dtype=np.float64)
     h = np.asarray(h, dtype=np.float64)
     h2 = h * h
-    acc = np.zeros(np.broadcast_shapes(h.shape, alpha.shape[:-1]))
-    for p in range(alpha.shape[-1] - 1, -1, -1):
+    acc = alpha[..., -1]  # the highest weight; the product with h below gives the result's shape
+    for p in range(alpha.shape[-1] - 2, -1, -1):
         acc = acc * h2 + alpha[..., p]
     return acc * h
 

@@ -86,7 +86,7 @@ from typing import Literal, Protocol
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._numpy import clip, full
+from ._numpy import clip, count_nonzero, full
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -221,12 +221,12 @@ class FilterResult:
     @property
     def n_relaxed(self) -> int:
         """Vehicles whose rows were relaxed this step."""
-        return int(np.count_nonzero(self.status == _RELAXED))
+        return int(count_nonzero(self.status == _RELAXED))
 
     @property
     def n_fallback(self) -> int:
         """Vehicles that fell back this step."""
-        return int(np.count_nonzero(self.status == _FALLBACK))
+        return int(count_nonzero(self.status == _FALLBACK))
 
     @property
     def infeasible(self) -> BoolArray:
@@ -315,7 +315,8 @@ def _policy_1d(problem: FilterProblem) -> _Policy1D:
     floor = np.where(feasible, lo, a_min)
     with np.errstate(invalid="ignore"):
         accel = clip(a_nom, floor, np.maximum(floor, hi))
-    accel = np.where(fallback, problem.fallback_accel().reshape(n), accel)
+    if count_nonzero(fallback):
+        accel = np.where(fallback, problem.fallback_accel().reshape(n), accel)
     # Keep the box exactly even where the fallback or a bound came from rounding.
     accel = clip(accel, a_min, a_max)
     kept = ~fallback[veh] & (ahead | (behind & feasible[veh]) | flat_ok)
@@ -592,7 +593,7 @@ class OsqpFilter:
             bad[veh[given & ~(viol <= self.row_tol)]] = True
             bad &= ~policy.fallback
             accel = np.where(bad | policy.fallback, policy.accel, accel)
-            info["osqp_replaced"] = float(np.count_nonzero(bad))
+            info["osqp_replaced"] = float(count_nonzero(bad))
             return _diagnose(problem, accel.reshape(problem.a_nom.shape), status, self.name, info)
 
         status = full(n, _OPTIMAL, dtype=np.int8)

@@ -13,9 +13,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from sumo_pcbf._numpy import clip, full, in_sorted, row_dot, row_norm
+from sumo_pcbf._numpy import clip, count_nonzero, full, in_sorted, row_dot, row_norm
 from sumo_pcbf.adaptive import StyleTable
 from sumo_pcbf.estimator import _row_median
+from sumo_pcbf.pcbf import kappa
 
 finite = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)
 positive = st.floats(1e-12, 1e12, allow_nan=False, allow_infinity=False)
@@ -113,3 +114,28 @@ def test_row_dot_is_the_einsum_of_rows(shape, data):
     b = data.draw(hnp.arrays(np.float64, shape, elements=finite))
     assert np.array_equal(row_dot(a, b), np.einsum("...k,...k->...", a, b))
     assert np.array_equal(row_dot(a[::2], b[::2]), np.einsum("...k,...k->...", a[::2], b[::2]))
+
+
+@settings(max_examples=200, deadline=None)
+@given(mask=hnp.arrays(np.bool_, hnp.array_shapes(min_dims=0, max_dims=3, min_side=0, max_side=6)))
+def test_count_nonzero_is_np_count_nonzero(mask):
+    assert count_nonzero(mask) == np.count_nonzero(mask)
+    assert count_nonzero(mask.astype(np.float64)) == np.count_nonzero(mask)
+
+
+@settings(max_examples=200, deadline=None)
+@given(q=st.integers(1, 4), m=st.integers(0, 12), data=st.data())
+def test_kappa_starts_horner_at_the_highest_weight(q, m, data):
+    """``kappa`` starts Horner's rule at ``alpha_q`` instead of ``0 * h^2 + alpha_q``: the same
+    value for every finite ``h``, bit for bit, with one style or one per row."""
+    h = data.draw(hnp.arrays(np.float64, m, elements=finite))
+    for alpha in (
+        data.draw(hnp.arrays(np.float64, q, elements=finite)),
+        data.draw(hnp.arrays(np.float64, (m, q), elements=finite)),
+    ):
+        h2, acc = h * h, np.zeros(np.broadcast_shapes(h.shape, alpha.shape[:-1]))
+        for p in range(q - 1, -1, -1):
+            acc = acc * h2 + alpha[..., p]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # overflow to inf alike in both
+            assert np.array_equal(kappa(alpha, h), acc * h, equal_nan=True)

@@ -20,14 +20,14 @@ degrees: 0 north, clockwise), so centres ``front - L/2 e`` are right on bends to
 from __future__ import annotations
 
 from dataclasses import dataclass
-from itertools import repeat
+from itertools import chain, repeat
 from types import ModuleType
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from .._numpy import full
+from .._numpy import count_nonzero, full
 from ..pairs import LaneTable
 from .roadrules import RoadRules
 
@@ -118,9 +118,9 @@ def vehicles_by_lane(sim: ModuleType, table: LaneTable, last_count: int) -> tupl
     if last_count > len(lane_ids):
         per_lane = list(map(fast(sim, "lane", "getLastStepVehicleIDs"), lane_ids))
         counts = np.fromiter(map(len, per_lane), dtype=np.intp, count=len(per_lane))
-        ids = [vid for group in per_lane for vid in group]
+        ids = list(chain.from_iterable(per_lane))
         if len(set(ids)) == len(ids):  # a continuous lane change lists a vehicle twice
-            return ids, np.repeat(np.arange(len(lane_ids), dtype=np.intp), counts)
+            return ids, table.lane_numbers.repeat(counts)
     ids = list(sim.vehicle.getIDList())
     return ids, table.index_of(list(map(fast(sim, "vehicle", "getLaneID"), ids)))
 
@@ -174,18 +174,22 @@ def route_view(
     n = len(snap.ids)
     ids, uid, lane, lanepos = snap.ids, snap.uid, snap.lane, snap.lanepos
     ctrl = snap.controlled.nonzero()[0]  # controlled vehicles are on known lanes
+    # The fields are rows of three blocks (one allocation per dtype, not eleven).
+    far = full((6, n), np.inf)
+    none = full((2, n), -1, dtype=np.intp)
+    no = np.zeros((2, n), dtype=bool)
     view = RouteView(
-        leader=full(n, -1, dtype=np.intp),
-        leader_gap=full(n, np.inf),
-        asked_leader=np.zeros(n, dtype=bool),
-        change_target=full(n, -1, dtype=np.intp),
-        lane_end_m=full(n, np.inf),
-        sequence_end_m=full(n, np.inf),
+        leader=none[0],
+        leader_gap=far[0],
+        asked_leader=no[0],
+        change_target=none[1],
+        lane_end_m=far[1],
+        sequence_end_m=far[2],
         changes_left=np.zeros(n, dtype=np.intp),
-        stop_m=full(n, np.inf),
-        stop_yellow=np.zeros(n, dtype=bool),
-        yellow_left_s=full(n, np.inf),
-        signal_m=full(n, np.inf),
+        stop_m=far[3],
+        stop_yellow=no[1],
+        yellow_left_s=far[4],
+        signal_m=far[5],
     )
     if ctrl.size == 0:
         return view
@@ -206,7 +210,7 @@ def route_view(
     # Lane changes the route needs: cached per (vehicle, lane), asked when the vehicle enters a lane.
     uid_c = uid[ctrl]
     stale = reg.best_lane[uid_c] != lane_c
-    if np.count_nonzero(stale):
+    if count_nonzero(stale):
         for k in ctrl[stale].tolist():
             offset, length, sequence = 0, np.inf, ()
             lane_id = table.lane_ids[lane[k]]
@@ -229,7 +233,7 @@ def route_view(
     view.sequence_end_m[ctrl] = reg.best_sequence_end[uid_c] - lanepos[ctrl]
     target = reg.best_target[uid_c]
     changing = target >= 0
-    if np.count_nonzero(changing):
+    if count_nonzero(changing):
         k = ctrl[changing]
         view.change_target[k] = target[changing]
         view.lane_end_m[k] = reg.best_length[uid[k]] - lanepos[k]
