@@ -374,3 +374,25 @@ def test_many_vehicles_match_the_reference() -> None:
     pairs = _assert_matches_reference(table, lane, lanepos, horizon_m=60.0)
     _assert_invariants(pairs, 400, 60.0)
     assert {LEADER, FOLLOWER, MERGE, LANE_CHANGE} <= set(pairs.kind.tolist())
+
+
+@settings(max_examples=100, deadline=None)
+@given(
+    kinds=st.lists(st.sampled_from([int(k) for k in PairKind]), max_size=30),
+    gaps=st.lists(st.floats(-200, 200, allow_nan=False), min_size=30, max_size=30),
+)
+def test_kind_masks_are_the_comparisons_and_computed_once(kinds, gaps):
+    m = len(kinds)
+    pairs = ConflictPairs(
+        ego=np.arange(m),
+        other=np.arange(m)[::-1].copy(),
+        kind=np.array(kinds, dtype=np.int8),
+        gap_m=np.array(gaps[:m]),
+    )
+    kind = pairs.kind
+    assert np.array_equal(pairs.is_leader, kind == PairKind.LEADER)
+    assert np.array_equal(pairs.is_follower, kind == PairKind.FOLLOWER)
+    assert np.array_equal(pairs.is_merge, kind == PairKind.MERGE)
+    assert np.array_equal(pairs.is_lane_change, kind == PairKind.LANE_CHANGE)
+    assert np.array_equal(pairs.is_ahead, pairs.gap_m > 0)
+    assert pairs.is_merge is pairs.is_merge and pairs.is_ahead is pairs.is_ahead  # kept, not redone
